@@ -185,11 +185,16 @@ def main() -> None:
     # RK4 steps in one compiled loop (no Python per step); RHS cost = step / 4
     xs = x.copy()
     model.integrate(0.0, 1e-3, xs, method="rk4", dt_s=1e-5)
+    # median of five repeats (the minimum is printed too: the spread shows machine load)
     nsteps = 20000
-    xs = x.copy()
-    t = time.perf_counter()
-    model.integrate(0.0, nsteps * 1e-5, xs, method="rk4", dt_s=1e-5)
-    rk4_step = (time.perf_counter() - t) / nsteps
+    steps = []
+    for _ in range(5):
+        xs = x.copy()
+        t = time.perf_counter()
+        model.integrate(0.0, nsteps * 1e-5, xs, method="rk4", dt_s=1e-5)
+        steps.append((time.perf_counter() - t) / nsteps)
+    rk4_step = float(np.median(steps))
+    rk4_best = min(steps)
     rhs_us = rk4_step / 4 * 1e6
     nref = 200
     t = time.perf_counter()
@@ -200,7 +205,8 @@ def main() -> None:
         f"bodies: {len(v.bodies)}, spring-dampers: {sum(e.type_name == 'spring_damper' for e in v.elements)}, dof: {model.n_dof}"
     )
     print(
-        f"compiled RHS inside the RK4 loop: {rhs_us:.2f} us (one call from Python: {per_call_py * 1e6:.2f} us)"
+        f"compiled RHS inside the RK4 loop: {rhs_us:.2f} us median of 5 (best {rk4_best / 4 * 1e6:.2f} us;"
+        f" one call from Python: {per_call_py * 1e6:.2f} us)"
     )
     print(
         f"RK4 step: {rk4_step * 1e6:.2f} us; numpy reference RHS: {ref * 1e6:.1f} us; agreement {agree:.1e}"

@@ -26,12 +26,13 @@ from numba import njit
 from railmbs.core.interfaces import BodyType
 from railmbs.core.linalg import cholesky_solve
 from railmbs.core.rotations import kinematics_cs
+from railmbs.core.scratch import carray, stack_f8, stack_i8
 
 # int row: offset, n_free, axis_i, axis_j, axis_k, first marker, n markers, free flags (6)
 BI_OFF, BI_NF, BI_AX, BI_MK0, BI_NMK, BI_FREE = 0, 1, 2, 5, 6, 7
 N_INT = 13
-# float row: mass, inertia about the centre of mass (9), centre of mass (3), locked values (6),
-# then work slots that the kinematics kernel writes and the dynamics kernel of the same
+# float row: mass, inertia about the reference point O (9), centre of mass (3), locked values
+# (6), then work slots that the kinematics kernel writes and the dynamics kernel of the same
 # right-hand-side evaluation reads: R (9), H (9), H' a' (3), omega_b (3)
 BF_M, BF_I, BF_C, BF_Q, BF_W = 0, 1, 10, 13, 19
 N_FLOAT = 43
@@ -57,17 +58,17 @@ def _coords(y, yd, bi, bf, b, q, qd):
 @njit(cache=True)
 def rigid_kin(t, y, yd, bi, bf, mk_par, mk_pos, mk_rot, mk_vel, mk_omg):
     """Marker kinematics of all rigid bodies of a group (fills the work slots of ``bf``)."""
-    q = np.empty(6)
-    qd = np.empty(6)
-    cs = np.empty(6)
-    R = np.empty((3, 3))
-    H = np.empty((3, 3))
-    hd = np.empty(3)
-    w = np.empty((11, 3))
-    omb = np.empty(3)
-    om = np.empty(3)
-    rs = np.empty(3)
-    ad = np.empty(3)
+    q = carray(stack_f8(6), 6)
+    qd = carray(stack_f8(6), 6)
+    cs = carray(stack_f8(6), 6)
+    R = carray(stack_f8(9), (3, 3))
+    H = carray(stack_f8(9), (3, 3))
+    hd = carray(stack_f8(3), 3)
+    w = carray(stack_f8(33), (11, 3))
+    omb = carray(stack_f8(3), 3)
+    om = carray(stack_f8(3), 3)
+    rs = carray(stack_f8(3), 3)
+    ad = carray(stack_f8(3), 3)
     for b in range(bi.shape[0]):
         _coords(y, yd, bi, bf, b, q, qd)
         for r in range(3):
@@ -89,13 +90,21 @@ def rigid_kin(t, y, yd, bi, bf, mk_par, mk_pos, mk_rot, mk_vel, mk_omg):
             for r in range(3):
                 rs[r] = R[r, 0] * mk_par[m, 0] + R[r, 1] * mk_par[m, 1] + R[r, 2] * mk_par[m, 2]
                 mk_pos[m, r] = q[r] + rs[r]
-                for c in range(3):
-                    mk_rot[m, r, c] = (
-                        R[r, 0] * mk_par[m, 3 + c]
-                        + R[r, 1] * mk_par[m, 6 + c]
-                        + R[r, 2] * mk_par[m, 9 + c]
-                    )
                 mk_omg[m, r] = om[r]
+            if mk_par[m, 3] == 1.0 and mk_par[m, 7] == 1.0 and mk_par[m, 11] == 1.0:
+                # marker axes parallel to the body axes (a rotation matrix with unit diagonal
+                # is the identity): R_m = R
+                for r in range(3):
+                    for c in range(3):
+                        mk_rot[m, r, c] = R[r, c]
+            else:
+                for r in range(3):
+                    for c in range(3):
+                        mk_rot[m, r, c] = (
+                            R[r, 0] * mk_par[m, 3 + c]
+                            + R[r, 1] * mk_par[m, 6 + c]
+                            + R[r, 2] * mk_par[m, 9 + c]
+                        )
             mk_vel[m, 0] = qd[0] + om[1] * rs[2] - om[2] * rs[1]
             mk_vel[m, 1] = qd[1] + om[2] * rs[0] - om[0] * rs[2]
             mk_vel[m, 2] = qd[2] + om[0] * rs[1] - om[1] * rs[0]
@@ -109,24 +118,24 @@ def rigid_dyn(t, y, yd, bi, bf, mk_par, mk_pos, mk_rot, mk_load, ydd):
     ``J^T M6 J = [[m I, K H], [H^T K^T, H^T I_O H]]`` restricted to the free coordinates, solved
     through the Schur complement of the diagonal translational block.
     """
-    q = np.empty(3)
-    R = np.empty((3, 3))
-    H = np.empty((3, 3))
-    hd = np.empty(3)
-    omb = np.empty(3)
-    IO = np.empty((3, 3))
-    K = np.empty((3, 3))
-    KH = np.empty((3, 3))
-    IOH = np.empty((3, 3))
-    C3 = np.empty((3, 3))
-    A = np.empty((6, 6))
-    g = np.empty(6)
-    g6 = np.empty(6)
-    rhs6 = np.empty(6)
-    c = np.empty(3)
-    tmp = np.empty(3)
-    Iw = np.empty(3)
-    idx = np.empty(6, dtype=np.int64)
+    q = carray(stack_f8(3), 3)
+    R = carray(stack_f8(9), (3, 3))
+    H = carray(stack_f8(9), (3, 3))
+    hd = carray(stack_f8(3), 3)
+    omb = carray(stack_f8(3), 3)
+    IO = carray(stack_f8(9), (3, 3))
+    K = carray(stack_f8(9), (3, 3))
+    KH = carray(stack_f8(9), (3, 3))
+    IOH = carray(stack_f8(9), (3, 3))
+    C3 = carray(stack_f8(9), (3, 3))
+    A = carray(stack_f8(36), (6, 6))
+    g = carray(stack_f8(6), 6)
+    g6 = carray(stack_f8(6), 6)
+    rhs6 = carray(stack_f8(6), 6)
+    c = carray(stack_f8(3), 3)
+    tmp = carray(stack_f8(3), 3)
+    Iw = carray(stack_f8(3), 3)
+    idx = carray(stack_i8(6), 6)
     for b in range(bi.shape[0]):
         off = bi[b, BI_OFF]
         n = 0
@@ -146,11 +155,9 @@ def rigid_dyn(t, y, yd, bi, bf, mk_par, mk_pos, mk_rot, mk_load, ydd):
         c[0] = bf[b, BF_C]
         c[1] = bf[b, BF_C + 1]
         c[2] = bf[b, BF_C + 2]
-        cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
         for r in range(3):
             for jj in range(3):
-                IO[r, jj] = bf[b, BF_I + 3 * r + jj] - m * c[r] * c[jj]
-            IO[r, r] += m * cc
+                IO[r, jj] = bf[b, BF_I + 3 * r + jj]
         # K = -m R c~
         for r in range(3):
             K[r, 0] = -m * (R[r, 1] * c[2] - R[r, 2] * c[1])
@@ -275,7 +282,10 @@ class RigidBodyType(BodyType):
         ints[BI_FREE : BI_FREE + 6] = [1 if f else 0 for f in body.free_mask]
         fl = np.zeros(N_FLOAT)
         fl[BF_M] = body.mass_kg
-        fl[BF_I : BF_I + 9] = np.asarray(body.inertia_kg_m2, dtype=float).ravel()
+        # inertia about the reference point O (parallel-axis theorem; constant, so packed once)
+        ic = np.asarray(body.inertia_kg_m2, dtype=float).reshape(3, 3)
+        c = np.asarray(body.com_m, dtype=float)
+        fl[BF_I : BF_I + 9] = (ic + body.mass_kg * (c @ c * np.eye(3) - np.outer(c, c))).ravel()
         fl[BF_C : BF_C + 3] = body.com_m
         fl[BF_Q : BF_Q + 6] = body.q0
         return ints, fl

@@ -25,6 +25,7 @@ from numba import njit
 
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import ForceElementType
+from railmbs.core.scratch import carray, stack_f8
 
 
 def _array(
@@ -65,16 +66,16 @@ def _vex_skew(A, out):
 @njit(cache=True)
 def spring_damper_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slow, aux):
     """Linear 6x6 spring-damper. ef row: K (36), D (36), e0 (6), f0 (6)."""
-    Rrel = np.empty((3, 3))
-    e = np.empty(6)
-    ed = np.empty(6)
-    lam = np.empty(6)
-    dr = np.empty(3)
-    dv = np.empty(3)
-    wrel = np.empty(3)
-    G = np.empty((3, 3))
-    f = np.empty(3)
-    tq = np.empty(3)
+    Rrel = carray(stack_f8(9), (3, 3))
+    e = carray(stack_f8(6), 6)
+    ed = carray(stack_f8(6), 6)
+    lam = carray(stack_f8(6), 6)
+    dr = carray(stack_f8(3), 3)
+    dv = carray(stack_f8(3), 3)
+    wrel = carray(stack_f8(3), 3)
+    G = carray(stack_f8(9), (3, 3))
+    f = carray(stack_f8(3), 3)
+    tq = carray(stack_f8(3), 3)
     for n in range(ei.shape[0]):
         i = ei[n, 0]
         j = ei[n, 1]
@@ -141,10 +142,12 @@ def spring_damper_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slo
         pdis = 0.0
         for r in range(6):
             acc = ef[n, 78 + r]
+            dd = 0.0
             for c in range(6):
-                acc -= ef[n, 6 * r + c] * (e[c] - ef[n, 72 + c]) + ef[n, 36 + 6 * r + c] * ed[c]
-                pdis += ed[r] * ef[n, 36 + 6 * r + c] * ed[c]
-            lam[r] = acc
+                acc -= ef[n, 6 * r + c] * (e[c] - ef[n, 72 + c])
+                dd += ef[n, 36 + 6 * r + c] * ed[c]
+            lam[r] = acc - dd
+            pdis += ed[r] * dd
         if ei[n, 2] >= 0:
             aux[ei[n, 2]] = pdis
         # loads: F_j = R_i lam_t, F_i = -F_j; T_i(frame i) += lam_t x e_t - G^T lam_r;
