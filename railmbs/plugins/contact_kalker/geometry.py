@@ -560,13 +560,16 @@ def contact_minima_numpy(
     dy_m: float = 2.0e-5,
     n_theta: int = 81,
     theta_max_rad: float = 0.1,
+    min_depth_m: float = 0.0,
 ) -> np.ndarray:
     """Plain numpy reference of the gap minima by brute force (tests and benchmarks).
 
     The wheel surface is sampled on a dense grid of profile positions (``dy_m``) and circle
     angles (``n_theta`` in ±``theta_max_rad``); the vertical gap to the rail (rail frame) is
     minimised over the angle by a parabola through the three best samples, local minima over
-    the profile position are refined by a parabola as well.
+    the profile position are refined by a parabola as well. ``min_depth_m`` drops the minima
+    whose well is shallower than that [m]: the gap rises by less than it towards the lower of
+    the two neighbouring maxima (or ends of the sampled range), a numerically flat stretch.
 
     Returns
     -------
@@ -617,9 +620,12 @@ def contact_minima_numpy(
         frac = np.where(ok, 0.5 * (g0 - g2) / np.where(ok, den, 1.0), 0.0)
     y_rail = pr[rows, k, 0] + frac * (pr[rows, k + 1, 0] - pr[rows, k - 1, 0]) / 2.0
     out = []
+    fin = np.isfinite(gmin)
     for i in range(1, yw.size - 1):
         a, b, c = gmin[i - 1], gmin[i], gmin[i + 1]
         if np.isfinite(a) and np.isfinite(c) and b <= a and b < c:
+            if min_depth_m > 0.0 and _well_depth(gmin, fin, i) < min_depth_m:
+                continue
             d = a - 2.0 * b + c
             t = 0.5 * (a - c) / d if d > 0 else 0.0
             g = b - 0.125 * (c - a) ** 2 / d if d > 0 else b
@@ -627,3 +633,18 @@ def contact_minima_numpy(
             s = eval_spline_numpy(rb, rc, np.array([yr]))[1][0]
             out.append((yw[i] + t * dy_m, g, -g / math.sqrt(1.0 + s * s), yr))
     return np.array(out, dtype=float).reshape(-1, 4)
+
+
+def _well_depth(g: np.ndarray, finite: np.ndarray, i: int) -> float:
+    """Depth [m] of the local minimum ``g[i]``: walking left and right while the samples are
+    finite and no lower than ``g[i]``, the smaller of the two highest values reached, minus
+    ``g[i]``."""
+    rises = []
+    for direction in (-1, 1):
+        j = i + direction
+        top = g[i]
+        while 0 <= j < g.size and finite[j] and g[j] >= g[i]:
+            top = max(top, g[j])
+            j += direction
+        rises.append(top - g[i])
+    return float(min(rises))

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from railmbs.core.errors import InputError
@@ -92,6 +92,7 @@ def test_lateral_mirror_swaps_sides(geo_all, y, z, roll, yaw):
     yaw=st.floats(-1e-2, 1e-2),
     side=st.sampled_from(["right", "left"]),
 )
+@example(y=0.004112432805826787, z=0.0, roll=0.0, yaw=0.0, side="left")  # inflection
 def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     """Second method: dense sampling of the wheel surface (numpy) finds the same minima.
 
@@ -99,11 +100,16 @@ def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     position to ~1 µm and the gap to ~1e-9 m); 5 µm and 3e-8 m leave room for that. Every
     point found must be a reference minimum; a reference minimum may be missed only if it
     lies within 3 mm (two grid steps) of a point found and is within 1 µm as deep -- a
-    nearly flat (conformal) stretch of the gap, one contact zone for the contact mechanics."""
+    nearly flat (conformal) stretch of the gap, one contact zone for the contact mechanics.
+    Reference minima whose well is shallower than the reference's own gap accuracy (3e-8 m)
+    are not required: at an inflection of the gap (left wheel, y = 4.1124 mm, y_w = -27.0 mm)
+    the brute force shows a 3 nm well where the exact slope of the gap stays negative
+    (dG/dy_w = -2.3e-4), i.e. sampling noise, and far below any Hertz approach."""
     pos, rot = geo_all.wheelset_pose(y, z, roll, yaw)
     ref = contact_minima_numpy(
-        geo_all.wheel_arrays, geo_all.rail_arrays, geo_all.placement[side], pos, rot
-    )
+        geo_all.wheel_arrays, geo_all.rail_arrays, geo_all.placement[side], pos, rot,
+        min_depth_m=3e-8,
+    )  # fmt: skip
     ref = ref[ref[:, 2] > -1e-3]
     out = geo_all.search_pose(side, pos, rot)
     out = out[out[:, R.PENETRATION_M] > -1e-3]
