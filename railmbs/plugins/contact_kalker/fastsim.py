@@ -83,9 +83,6 @@ NX_MIN = 4
 #: Width of the strips next to the spin pole, in units of the relaxation width w
 POLE_WIDTH = 0.5
 
-#: Cells along x grow like (a/b)^NX_ASPECT for long patches (a > b)
-NX_ASPECT = 0.5
-
 
 @njit(cache=True, error_model="numpy")
 def weighted_flexibility(
@@ -105,9 +102,17 @@ def _cluster_beta(rho: float) -> float:
     """beta with beta / sinh(beta) = rho (0 for rho >= 1): strength of the sinh clustering."""
     if rho >= 1.0:
         return 0.0
-    beta = 1.0
-    for _ in range(8):
-        beta = math.asinh(beta / rho)
+    # upper bound sqrt(6 (1/rho - 1)) (sinh(b)/b >= 1 + b^2/6), one fixed-point step
+    # b <- asinh(b / rho), which keeps it above the root, then Newton on the concave
+    # g(b) = b - rho sinh(b), which converges monotonically from the right
+    beta = math.asinh(math.sqrt(6.0 * (1.0 / rho - 1.0)) / rho)
+    for _ in range(5):
+        e = math.exp(beta)
+        g = beta - rho * 0.5 * (e - 1.0 / e)
+        dg = 1.0 - rho * 0.5 * (e + 1.0 / e)
+        if dg >= 0.0 or abs(g) < 1e-12 * beta:
+            break
+        beta -= g / dg
     return beta
 
 
@@ -187,6 +192,9 @@ def fastsim_core(
     thp = -0.5 * math.pi
     bl = 0.0
     br = 0.0
+    shb = 1.0
+    eb = 1.0
+    ebf = 1.0
     if pole:
         thp = math.asin(yp / b_m)
         nl = int((thp + 0.5 * math.pi) / math.pi * ny + 0.5)
@@ -196,8 +204,7 @@ def fastsim_core(
         bl = _cluster_beta(dth_target * nl / (thp + 0.5 * math.pi))
         br = _cluster_beta(dth_target * (ny - nl) / (0.5 * math.pi - thp))
     # long patches (a > b) get proportionally more cells along x: nx sqrt(a/b)
-    nxe = nx * (a_m / b_m) ** NX_ASPECT if a_m > b_m else float(nx)
-    wk = np.empty((5, max(nx, int(nxe) + 1) + 2))  # scratch of _strip
+    nxe = nx * math.sqrt(a_m / b_m) if a_m > b_m else float(nx)
     # base grid: cos/sin of theta_j by rotation (no trigonometric call per strip)
     cr = math.cos(dth)
     sr = math.sin(dth)
@@ -221,9 +228,16 @@ def fastsim_core(
                 sg = (j - nl + 0.5) / n
                 beta = br
             if beta > 1e-6:
-                shb = math.sinh(beta)
-                th = thp + span * math.sinh(beta * sg) / shb
-                dthj = abs(span) * beta * math.cosh(beta * sg) / (shb * n)
+                # sinh and cosh of beta sg from exp(beta sg), advanced by a constant factor
+                if j == 0 or j == nl:
+                    shb = math.sinh(beta)
+                    eb = math.exp(0.5 * beta / n)
+                    ebf = eb * eb
+                else:
+                    eb *= ebf
+                ieb = 1.0 / eb
+                th = thp + span * 0.5 * (eb - ieb) / shb
+                dthj = abs(span) * beta * 0.5 * (eb + ieb) / (shb * n)
             else:
                 th = thp + span * sg
                 dthj = abs(span) / n
@@ -235,7 +249,7 @@ def fastsim_core(
         # short strips near the lateral edges (at least NX_MIN)
         nxj = nx if store else max(min(NX_MIN, nx), int(nxe * c + 0.999))
         sfx, sfy, smz, spw, ssl = _strip(
-            y, c, a_m, nxj, qx0, qy0, qs, gmax, inv_a2, elliptic, field, j if store else -1, wk
+            y, c, a_m, nxj, qx0, qy0, qs, gmax, inv_a2, elliptic, field, j if store else -1
         )
         fx += sfx * dy
         fy += sfy * dy

@@ -20,6 +20,19 @@ FIELD_X, FIELD_Y, FIELD_PX, FIELD_PY, FIELD_VX, FIELD_VY, FIELD_SLIP = range(7)
 N_FIELD = 7
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def lag_tan(cr: float, dt: float, fac: float) -> float:
+    """``tan(fac * atan2(cr, dt))`` for ``dt = 1 + cos(dpsi) >= 0``, ``cr = sin(dpsi)``: the
+    tangent of the lag ``fac dpsi / 2`` of a slip step (see :func:`_slip_step`). Small turns
+    (``dt > 1.6``) use ``fac tan(dpsi / 2)``; otherwise one-argument ``atan`` (``dt > 0``), which
+    costs a fraction of ``atan2``."""
+    if dt > 1.6:
+        return cr / dt * fac
+    if dt > 0.0:
+        return math.tan(math.atan(cr / dt) * fac)
+    return math.tan(math.copysign(0.5 * math.pi, cr) * fac)
+
+
 @njit(cache=True, error_model="numpy")
 def _bound(x: float, c2: float, inv_a2: float, gmax: float, elliptic: bool) -> float:
     """Traction bound mu p_n at x on a strip with (a_j/a)^2 = c2 (parabolic or elliptic)."""
@@ -92,10 +105,7 @@ def _slip_step(
         cr = t0x * t1y - t0y * t1x
         dt = 1.0 + t0x * t1x + t0y * t1y
         fac = (1.0 - ek) / kh if kh > 1e-8 else 1.0 - 0.5 * kh
-        if dt > 1.6:  # small turn: tan(lag/2) ~ tan(dpsi/2) (1 - exp(-kh)) / kh
-            tl = cr / dt * fac
-        else:
-            tl = math.tan(math.atan2(cr, dt) * fac)
+        tl = lag_tan(cr, dt, fac)
         nn = n0 * ek - tl * d0
         dd = d0 + n0 * ek * tl
         r2 = nn * nn + dd * dd
@@ -167,13 +177,11 @@ def _strip(
     elliptic: bool,
     field: np.ndarray,
     store: int,
-    wk: np.ndarray,
 ) -> tuple[float, float, float, float, float]:
     """March one strip at lateral position y with half-length a_j = c a from x = a_j to -a_j.
 
-    ``wk`` is scratch space ``(5, >= nx + 1)`` for the state-independent per-node and per-cell
-    quantities of the slip steps (relaxation targets, decay factors, lags), computed first in
-    loops without dependencies so that the compiler can vectorise them.
+    Slip cells whose relaxation target turns little take the closed-form step of
+    :func:`_slip_step` inline; the decay factor and the lag are computed only for those.
 
     Returns the x-integrals of px, py, x py - y px [Pa m, Pa m^2], the slip work sum and the
     slip length [m]. Writes the nodes into ``field[store]`` when ``store >= 0``.
@@ -205,30 +213,6 @@ def _strip(
     # whose square-root edges need nodes clustered there
     dpk = math.pi / nx
     fast = not elliptic
-    if fast:
-        for k in range(nx + 1):  # relaxation targets -q/|q| at the nodes
-            qyk = qy0 + qs * (aj - k * h)
-            qnk = math.sqrt(qx * qx + qyk * qyk)
-            iq = 1.0 / qnk if qnk > 0.0 else 0.0
-            wk[0, k] = -qx * iq
-            wk[1, k] = -qyk * iq
-        for k in range(nx):  # per cell: exp(-kh) and tan(lag/2), see _slip_step
-            xa = aj - k * h
-            xb = xa - h
-            qmy = qy0 + qs * (xa - 0.5 * h)
-            gm = 0.5 * gmax * ((c2 - xa * xa * inv_a2) + max(0.0, c2 - xb * xb * inv_a2))
-            kh = math.sqrt(qx * qx + qmy * qmy) * h / gm if gm > 0.0 else 40.0
-            ek = math.exp(-kh) if kh < 40.0 else 0.0
-            fac = (1.0 - ek) / kh if kh > 1e-8 else 1.0 - 0.5 * kh
-            cr = wk[0, k] * wk[1, k + 1] - wk[1, k] * wk[0, k + 1]
-            dt = 1.0 + wk[0, k] * wk[0, k + 1] + wk[1, k] * wk[1, k + 1]
-            if dt > 1.6:
-                tl = cr / dt * fac
-            else:
-                tl = math.tan(math.atan2(cr, dt) * fac)
-            wk[2, k] = ek
-            wk[3, k] = tl
-            wk[4, k] = dt - 1.0
     for k in range(1, nx + 1):
         if elliptic:
             xn = aj * math.cos(k * dpk)
@@ -262,162 +246,143 @@ def _strip(
                 field[store, k, FIELD_VY] = 0.0
             px = tx
             py = ty
-        elif fast and carried and fprev >= 0.0 and wk[4, k - 1] >= 0.75:
-            # ---------------- slip -> slip, precomputed step (same formulas as _slip_step)
-            ek = wk[2, k - 1]
-            tl = wk[3, k - 1]
-            t1x = wk[0, k]
-            t1y = wk[1, k]
-            n0 = t0x * ey - t0y * ex
-            d0 = 1.0 + t0x * ex + t0y * ey
-            nn = n0 * ek - tl * d0
-            dd = d0 + n0 * ek * tl
-            r2 = nn * nn + dd * dd
-            if r2 > 0.0:
-                ir = 1.0 / r2
-                c1 = (dd * dd - nn * nn) * ir
-                s1 = 2.0 * nn * dd * ir
-            else:
-                c1 = 1.0
-                s1 = 0.0
-            e1x = t1x * c1 - t1y * s1
-            e1y = t1x * s1 + t1y * c1
-            nxp = gn * e1x
-            nyp = gn * e1y
-            w1 = 0.5 * h
-            sfx += w1 * (px + nxp)
-            sfy += w1 * (py + nyp)
-            smz += w1 * (xk * py - y * px + xn * nyp - y * nxp)
-            emx = 0.5 * (ex + e1x)
-            emy = 0.5 * (ey + e1y)
-            cs = h * h * h / 12.0 * (-2.0 * gmax * inv_a2)
-            sfx -= cs * emx
-            sfy -= cs * emy
-            smz -= cs * (xm * emy - y * emx) + h * h / 6.0 * (py - nyp)
-            exs = tx * e1x + ty * e1y - gn
-            if exs > 0.0:
-                spw += exs * 0.5 * (pabs + gn)
-            ssl += h
-            ex = e1x
-            ey = e1y
-            t0x = t1x
-            t0y = t1y
-            pabs = gn
-            if store >= 0:
-                field[store, k, FIELD_VX] = (nxp - tx) / h
-                field[store, k, FIELD_VY] = (nyp - ty) / h
-            px = nxp
-            py = nyp
         else:
-            # ---------------- slip at the new node
-            if fprev < 0.0:
-                # stick -> slip inside the cell: crossing of |p|^2 = g^2 on the stick line
-                # (linear interpolation of the squared margin, one regula-falsi refinement)
-                f1 = tn2 - gn * gn
-                t = fprev / (fprev - f1)
-                cx = px - t * dqx
-                cy = py - t * dqy
-                xc = xk - t * h
-                gc = _bound(xc, c2, inv_a2, gmax, elliptic)
-                fc = cx * cx + cy * cy - gc * gc
-                if fc < 0.0:
-                    t = t + (1.0 - t) * (-fc) / (f1 - fc)
+            go = False
+            if fast and carried and fprev >= 0.0:
+                # slip -> slip: relaxation target -q/|q| at the new node and its turn
+                qyk = qy0 + qs * xn
+                qnk = math.sqrt(qx * qx + qyk * qyk)
+                if qnk > 0.0:
+                    iq = 1.0 / qnk
+                    t1x = -qx * iq
+                    t1y = -qyk * iq
+                    dt = 1.0 + t0x * t1x + t0y * t1y
+                    go = dt >= 1.75
+            if go:
+                # ---------------- slip -> slip, a turn of the target below ~41 degrees: the
+                # closed-form step of _slip_step with q and g at mid-cell
+                qmy = qy0 + qs * xm
+                gm = 0.5 * (pabs + gn)
+                kh = math.sqrt(qx * qx + qmy * qmy) * h / gm if gm > 0.0 else 40.0
+                ek = math.exp(-kh) if kh < 40.0 else 0.0
+                if qs == 0.0:
+                    tl = 0.0  # the target does not turn
                 else:
-                    t = t * fprev / (fprev - fc)
-                cx = px - t * dqx
-                cy = py - t * dqy
-                xc = xk - t * h
-                # stick part [x_c, x_k]: trapezoid + exact curvature term (p_y'' = phi/L3)
-                ls = t * h
-                w0 = 0.5 * ls
-                cs = ls * ls * ls / 12.0
-                xs = 0.5 * (xk + xc)
-                sfx += w0 * (px + cx)
-                sfy += w0 * (py + cy) - cs * qs
-                smz += w0 * (xk * py - y * px + xc * cy - y * cx) - cs * (
-                    2.0 * (qy0 + qs * xs) + xs * qs
-                )
-                ssl += (1.0 - t) * h
-            else:
-                t = 0.0
-                cx = px
-                cy = py
-                xc = xk
+                    fac = (1.0 - ek) / kh if kh > 1e-8 else 1.0 - 0.5 * kh
+                    tl = lag_tan(t0x * t1y - t0y * t1x, dt, fac)
+                n0 = t0x * ey - t0y * ex
+                d0 = 1.0 + t0x * ex + t0y * ey
+                nn = n0 * ek - tl * d0
+                dd = d0 + n0 * ek * tl
+                r2 = nn * nn + dd * dd
+                if r2 > 0.0:
+                    ir = 1.0 / r2
+                    c1 = (dd * dd - nn * nn) * ir
+                    s1 = 2.0 * nn * dd * ir
+                else:
+                    c1 = 1.0
+                    s1 = 0.0
+                e1x = t1x * c1 - t1y * s1
+                e1y = t1x * s1 + t1y * c1
+                nxp = gn * e1x
+                nyp = gn * e1y
+                w1 = 0.5 * h
+                sfx += w1 * (px + nxp)
+                sfy += w1 * (py + nyp)
+                smz += w1 * (xk * py - y * px + xn * nyp - y * nxp)
+                emx = 0.5 * (ex + e1x)
+                emy = 0.5 * (ey + e1y)
+                cs = h * h * h / 12.0 * (-2.0 * gmax * inv_a2)
+                sfx -= cs * emx
+                sfy -= cs * emy
+                smz -= cs * (xm * emy - y * emx) + h * h / 6.0 * (py - nyp)
+                exs = tx * e1x + ty * e1y - gn
+                if exs > 0.0:
+                    spw += exs * 0.5 * (pabs + gn)
                 ssl += h
-            # slip part [x_n, x_c], see _slip_step; sub-steps where the relaxation target
-            # -q turns by more than ~40 degrees (next to the spin pole)
-            ls = (1.0 - t) * h
-            q0y = qy0 + qs * xc
-            q0n = math.sqrt(qx * qx + q0y * q0y)
-            if t > 0.0 or not carried:
-                if q0n > 0.0:
-                    t0x = -qx / q0n
-                    t0y = -q0y / q0n
-                cabs = math.sqrt(cx * cx + cy * cy)
-                if cabs > 0.0:
-                    ex = cx / cabs
-                    ey = cy / cabs
+                ex = e1x
+                ey = e1y
+                t0x = t1x
+                t0y = t1y
+                pabs = gn
+                if store >= 0:
+                    field[store, k, FIELD_VX] = (nxp - tx) / h
+                    field[store, k, FIELD_VY] = (nyp - ty) / h
+                px = nxp
+                py = nyp
             else:
-                cabs = pabs
-            nsub = 1
-            if qs != 0.0 and q0n > 0.0:
-                q1y = qy0 + qs * xn
-                q1n = math.sqrt(qx * qx + q1y * q1y)
-                if q1n > 0.0:
-                    cturn = -(t0x * qx + t0y * q1y) / q1n
-                    if cturn < 0.75:
-                        nsub = min(8, 2 + int(4.0 * (0.75 - cturn)))
-            if nsub == 1:
-                e1x, e1y, t1x, t1y, q1n, carried, d1, d2, d3, d4 = _slip_step(
-                    cx,
-                    cy,
-                    cabs,
-                    ex,
-                    ey,
-                    t0x,
-                    t0y,
-                    q0n,
-                    carried or t > 0.0,
-                    xc,
-                    xn,
-                    gn,
-                    y,
-                    qx,
-                    qy0,
-                    qs,
-                    gmax,
-                    aj,
-                    c2,
-                    inv_a2,
-                    elliptic,
-                    a_m,
-                )
-                sfx += d1
-                sfy += d2
-                smz += d3
-                spw += d4
-            else:
-                xa = xc
-                ax = cx
-                ay = cy
-                aab = cabs
-                ok = carried or t > 0.0
-                for isub in range(1, nsub + 1):
-                    xb = xc - ls * isub / nsub
-                    gb = _bound(xb, c2, inv_a2, gmax, elliptic)
-                    e1x, e1y, t1x, t1y, q1n, ok, d1, d2, d3, d4 = _slip_step(
-                        ax,
-                        ay,
-                        aab,
+                # ---------------- slip at the new node
+                if fprev < 0.0:
+                    # stick -> slip inside the cell: crossing of |p|^2 = g^2 on the stick line
+                    # (linear interpolation of the squared margin, one regula-falsi refinement)
+                    f1 = tn2 - gn * gn
+                    t = fprev / (fprev - f1)
+                    cx = px - t * dqx
+                    cy = py - t * dqy
+                    xc = xk - t * h
+                    gc = _bound(xc, c2, inv_a2, gmax, elliptic)
+                    fc = cx * cx + cy * cy - gc * gc
+                    if fc < 0.0:
+                        t = t + (1.0 - t) * (-fc) / (f1 - fc)
+                    else:
+                        t = t * fprev / (fprev - fc)
+                    cx = px - t * dqx
+                    cy = py - t * dqy
+                    xc = xk - t * h
+                    # stick part [x_c, x_k]: trapezoid + exact curvature term (p_y'' = phi/L3)
+                    ls = t * h
+                    w0 = 0.5 * ls
+                    cs = ls * ls * ls / 12.0
+                    xs = 0.5 * (xk + xc)
+                    sfx += w0 * (px + cx)
+                    sfy += w0 * (py + cy) - cs * qs
+                    smz += w0 * (xk * py - y * px + xc * cy - y * cx) - cs * (
+                        2.0 * (qy0 + qs * xs) + xs * qs
+                    )
+                    ssl += (1.0 - t) * h
+                else:
+                    t = 0.0
+                    cx = px
+                    cy = py
+                    xc = xk
+                    ssl += h
+                # slip part [x_n, x_c], see _slip_step; sub-steps where the relaxation target
+                # -q turns by more than ~40 degrees (next to the spin pole)
+                ls = (1.0 - t) * h
+                q0y = qy0 + qs * xc
+                q0n = math.sqrt(qx * qx + q0y * q0y)
+                if t > 0.0 or not carried:
+                    if q0n > 0.0:
+                        t0x = -qx / q0n
+                        t0y = -q0y / q0n
+                    cabs = math.sqrt(cx * cx + cy * cy)
+                    if cabs > 0.0:
+                        ex = cx / cabs
+                        ey = cy / cabs
+                else:
+                    cabs = pabs
+                nsub = 1
+                if qs != 0.0 and q0n > 0.0:
+                    q1y = qy0 + qs * xn
+                    q1n = math.sqrt(qx * qx + q1y * q1y)
+                    if q1n > 0.0:
+                        cturn = -(t0x * qx + t0y * q1y) / q1n
+                        if cturn < 0.75:
+                            nsub = min(8, 2 + int(4.0 * (0.75 - cturn)))
+                if nsub == 1:
+                    e1x, e1y, t1x, t1y, q1n, carried, d1, d2, d3, d4 = _slip_step(
+                        cx,
+                        cy,
+                        cabs,
                         ex,
                         ey,
                         t0x,
                         t0y,
                         q0n,
-                        ok,
-                        xa,
-                        xb,
-                        gb,
+                        carried or t > 0.0,
+                        xc,
+                        xn,
+                        gn,
                         y,
                         qx,
                         qy0,
@@ -433,31 +398,68 @@ def _strip(
                     sfy += d2
                     smz += d3
                     spw += d4
-                    ax = gb * e1x
-                    ay = gb * e1y
-                    aab = gb
-                    ex = e1x
-                    ey = e1y
-                    t0x = t1x
-                    t0y = t1y
-                    q0n = q1n
-                    xa = xb
-                carried = ok
-            nxp = gn * e1x
-            nyp = gn * e1y
-            ex = e1x
-            ey = e1y
-            t0x = t1x
-            t0y = t1y
-            q0n = q1n
-            pabs = gn
-            fprev = 0.0
-            if store >= 0:
-                vfac = 1.0 / h  # scaled by V L in the caller
-                field[store, k, FIELD_VX] = vfac * (nxp - tx)
-                field[store, k, FIELD_VY] = vfac * (nyp - ty)
-            px = nxp
-            py = nyp
+                else:
+                    xa = xc
+                    ax = cx
+                    ay = cy
+                    aab = cabs
+                    ok = carried or t > 0.0
+                    for isub in range(1, nsub + 1):
+                        xb = xc - ls * isub / nsub
+                        gb = _bound(xb, c2, inv_a2, gmax, elliptic)
+                        e1x, e1y, t1x, t1y, q1n, ok, d1, d2, d3, d4 = _slip_step(
+                            ax,
+                            ay,
+                            aab,
+                            ex,
+                            ey,
+                            t0x,
+                            t0y,
+                            q0n,
+                            ok,
+                            xa,
+                            xb,
+                            gb,
+                            y,
+                            qx,
+                            qy0,
+                            qs,
+                            gmax,
+                            aj,
+                            c2,
+                            inv_a2,
+                            elliptic,
+                            a_m,
+                        )
+                        sfx += d1
+                        sfy += d2
+                        smz += d3
+                        spw += d4
+                        ax = gb * e1x
+                        ay = gb * e1y
+                        aab = gb
+                        ex = e1x
+                        ey = e1y
+                        t0x = t1x
+                        t0y = t1y
+                        q0n = q1n
+                        xa = xb
+                    carried = ok
+                nxp = gn * e1x
+                nyp = gn * e1y
+                ex = e1x
+                ey = e1y
+                t0x = t1x
+                t0y = t1y
+                q0n = q1n
+                pabs = gn
+                fprev = 0.0
+                if store >= 0:
+                    vfac = 1.0 / h  # scaled by V L in the caller
+                    field[store, k, FIELD_VX] = vfac * (nxp - tx)
+                    field[store, k, FIELD_VY] = vfac * (nyp - ty)
+                px = nxp
+                py = nyp
         xk = xn
         if store >= 0:
             field[store, k, FIELD_X] = xn
