@@ -12,8 +12,14 @@ Times, on one core,
   random creepages (a/b in [0.3, 3.3], normalised creepages up to 5, 30 % spin-dominated), with
   the error measures of docs/contact.md.
 
-The full contact evaluation (geometry + Hertz + FASTSIM) and the contact table belong to the
-geometry part and are reported as null until it exists. Last line: one JSON object.
+* ``contact_eval_us``: one full contact evaluation of a wheel — the ``wheel_rail_contact``
+  element kernel (pose, contact search, radius map, Hertz, creepages, FASTSIM, loads) for a
+  wheelset 2 mm off centre with 0.5 mrad yaw (the case of ``benchmarks/contact_element.py``,
+  which also compares it with a NumPy/SciPy chain);
+* ``table_s``: the S1002/UIC60 1:40 contact table for ±15 mm in 0.1 mm steps (301 steps,
+  10 kN wheel load; ``benchmarks/contact_geometry.py`` has the details).
+
+Last line: one JSON object.
 
 Run: ``python benchmarks/contact.py``
 """
@@ -50,7 +56,7 @@ CASES = [
 ]
 
 
-@njit(cache=True)
+@njit  # compiled fresh: a cached loop would keep stale inlined library kernels
 def _loop_fastsim(cases: np.ndarray, reps: int, nx: int, ny: int) -> float:
     s = 0.0
     for r in range(reps):
@@ -75,7 +81,7 @@ def _loop_fastsim(cases: np.ndarray, reps: int, nx: int, ny: int) -> float:
     return s
 
 
-@njit(cache=True)
+@njit  # compiled fresh: a cached loop would keep stale inlined library kernels
 def _loop_hertz(reps: int, e_star: float) -> float:
     s = 0.0
     for r in range(reps):
@@ -176,6 +182,24 @@ def main() -> None:
     numpy_us = t_np / (ref_reps * len(CASES)) * 1e6
 
     acc = accuracy_study()
+
+    # full contact evaluation and contact table (helpers of the sibling benchmarks)
+    from contact_element import setup, time_kernel
+
+    from railmbs.plugins.contact_kalker import element as wrc
+    from railmbs.plugins.contact_kalker.contact_table import solve_steps
+
+    case = setup(0.002, 5e-4)
+    kargs = (case["ei"], case["ef"], case["pos"], case["rot"], case["vel"], case["omg"])
+    kbuf = (np.zeros((2, 6)), np.zeros(1), np.zeros(wrc.N_AUX))
+    time_kernel(10, *kargs, *kbuf)
+    n_eval = 20000
+    contact_eval_us = _best_of(lambda: time_kernel(n_eval, *kargs, *kbuf)) / n_eval * 1e6
+    y = np.round(np.arange(-15e-3, 15.00001e-3, 1e-4), 10)
+    solve_steps(case["pair"], y[:3], None, 1e4)
+    t0 = time.perf_counter()
+    solve_steps(case["pair"], y, None, 1e4)
+    table_s = time.perf_counter() - t0
     print(f"compile + first call          {compile_s:8.2f} s")
     print(f"Hertz (compiled)              {hertz_us:8.3f} us per call")
     print(f"FASTSIM {DEFAULT_NX}x{DEFAULT_NY} (compiled)     {fastsim_us:8.3f} us per call (mean)")
@@ -184,6 +208,8 @@ def main() -> None:
             f"    a={c[0] * 1e3:.0f} b={c[1] * 1e3:.0f} mm xi={c[2]:g} eta={c[3]:g} "
             f"phi={c[4]:g}: {t:.2f} us"
         )
+    print(f"full contact evaluation       {contact_eval_us:8.2f} us per wheel (tread contact)")
+    print(f"contact table +-15 mm/0.1 mm  {table_s:8.3f} s ({y.size} steps)")
     print(f"FASTSIM NumPy reference       {numpy_us:8.1f} us per call")
     print(f"speedup vs reference          {numpy_us / fastsim_us:8.1f} x")
     print("default grid vs converged (300 x 300), 200 seeded cases [%]:")
@@ -195,10 +221,11 @@ def main() -> None:
     print(
         json.dumps(
             {
-                "contact_eval_us": None,
+                "contact_eval_us": round(contact_eval_us, 3),
                 "fastsim_us": round(fastsim_us, 3),
                 "speedup_vs_reference": round(numpy_us / fastsim_us, 1),
-                "table_s": None,
+                "table_s": round(table_s, 4),
+                "fastsim_max_us": round(max(per_case), 3),
                 "hertz_us": round(hertz_us, 3),
                 "fastsim_max_error_pct": round(
                     max(acc["force_max_pct"], acc["mz_max_pct"], acc["power_max_pct"]), 2

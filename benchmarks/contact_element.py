@@ -92,7 +92,7 @@ def setup(lateral_m, yaw_rad):
     }
 
 
-@njit(cache=True)
+@njit  # compiled fresh: a cached loop would keep stale inlined library kernels
 def time_kernel(n, ei, ef, pos, rot, vel, omg, load, slow, aux):
     s = 0.0
     for k in range(n):
@@ -105,7 +105,7 @@ def time_kernel(n, ei, ef, pos, rot, vel, omg, load, slow, aux):
     return s
 
 
-@njit(cache=True)
+@njit  # compiled fresh: a cached loop would keep stale inlined library kernels
 def time_fastsim(n, a, b, xi, eta, phi, fn, mu, g, nu, v, nx, ny):
     field = np.empty((0, 0, N_FIELD))
     s = 0.0
@@ -260,13 +260,21 @@ def main() -> None:
         f"two-point contact {two:.2f} us; FASTSIM {fs:.2f} us; NumPy reference {speedup:.0f}x "
         "slower"
     )
+    from railmbs.plugins.contact_kalker.contact_table import solve_steps
+
+    y = np.round(np.arange(-15e-3, 15.00001e-3, 1e-4), 10)
+    pair = setup(0.002, 5e-4)["pair"]
+    solve_steps(pair, y[:3], None, 1e4)
+    t0 = time.perf_counter()
+    solve_steps(pair, y, None, 1e4)
+    table_s = time.perf_counter() - t0
     print(
         json.dumps(
             {
                 "contact_eval_us": round(tread, 3),
                 "fastsim_us": round(fs, 3),
                 "speedup_vs_reference": round(speedup, 1),
-                "table_s": None,
+                "table_s": round(table_s, 4),
             }
         )
     )

@@ -34,7 +34,7 @@ from railmbs.plugins.contact_kalker.geometry import (
 from railmbs.plugins.profiles import WheelRailPair, s1002_profile, uic60_profile
 
 
-@njit(cache=True)
+@njit  # compiled fresh: a cached loop would keep stale inlined library kernels
 def _loop(wb, wc, rb, rc, pl, poss, rots, out, pens):
     total = 0
     for k in range(poss.shape[0]):

@@ -52,7 +52,7 @@ MU = 0.3
 V0_REL = 1.0
 
 
-@njit(cache=True)
+@njit  # compiled fresh: a cached loop would keep stale inlined library kernels
 def bench_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slow, aux):
     """Point contact of a wheel (marker at its centre) on a flat rail (z = 0).
 
