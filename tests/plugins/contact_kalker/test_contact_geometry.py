@@ -93,6 +93,7 @@ def test_lateral_mirror_swaps_sides(geo_all, y, z, roll, yaw):
     side=st.sampled_from(["right", "left"]),
 )
 @example(y=0.004112432805826787, z=0.0, roll=0.0, yaw=0.0, side="left")  # inflection
+@example(y=0.0, z=0.0, roll=0.0006429221247255998, yaw=0.00390625, side="left")  # shallow well
 def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     """Second method: dense sampling of the wheel surface (numpy) finds the same minima.
 
@@ -106,18 +107,18 @@ def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     the brute force shows a 3 nm well where the exact slope of the gap stays negative
     (dG/dy_w = -2.3e-4), i.e. sampling noise, and far below any Hertz approach."""
     pos, rot = geo_all.wheelset_pose(y, z, roll, yaw)
-    ref = contact_minima_numpy(
-        geo_all.wheel_arrays, geo_all.rail_arrays, geo_all.placement[side], pos, rot,
-        min_depth_m=3e-8,
-    )  # fmt: skip
+    args = (geo_all.wheel_arrays, geo_all.rail_arrays, geo_all.placement[side], pos, rot)
+    ref_all = contact_minima_numpy(*args)
+    ref_all = ref_all[ref_all[:, 2] > -1e-3]
+    ref = contact_minima_numpy(*args, min_depth_m=3e-8)  # the minima a search must find
     ref = ref[ref[:, 2] > -1e-3]
     out = geo_all.search_pose(side, pos, rot)
     out = out[out[:, R.PENETRATION_M] > -1e-3]
-    for r in out:
-        k = int(np.argmin(np.abs(ref[:, 0] - r[R.Y_WHEEL_M])))
-        assert r[R.Y_WHEEL_M] == pytest.approx(ref[k, 0], abs=5e-6)
-        assert r[R.PENETRATION_M] == pytest.approx(ref[k, 2], abs=3e-8)
-        assert r[R.Y_RAIL_M] == pytest.approx(ref[k, 3], abs=5e-6)
+    for r in out:  # shallow wells found by the search must be reference minima as well
+        k = int(np.argmin(np.abs(ref_all[:, 0] - r[R.Y_WHEEL_M])))
+        assert r[R.Y_WHEEL_M] == pytest.approx(ref_all[k, 0], abs=5e-6)
+        assert r[R.PENETRATION_M] == pytest.approx(ref_all[k, 2], abs=3e-8)
+        assert r[R.Y_RAIL_M] == pytest.approx(ref_all[k, 3], abs=5e-6)
     for m in ref:
         d = np.abs(out[:, R.Y_WHEEL_M] - m[0])
         if d.size and d.min() < 5e-6:
