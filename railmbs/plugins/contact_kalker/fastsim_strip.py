@@ -250,8 +250,15 @@ def _strip(
             go = False
             if fast and carried and fprev >= 0.0:
                 # slip -> slip: relaxation target -q/|q| at the new node and its turn
-                qyk = qy0 + qs * xn
-                qnk = math.sqrt(qx * qx + qyk * qyk)
+                if qs == 0.0:  # constant along the strip: the carried target
+                    t1x = t0x
+                    t1y = t0y
+                    dt = 2.0
+                    go = t0x != 0.0 or t0y != 0.0
+                    qnk = 0.0
+                else:
+                    qyk = qy0 + qs * xn
+                    qnk = math.sqrt(qx * qx + qyk * qyk)
                 if qnk > 0.0:
                     iq = 1.0 / qnk
                     t1x = -qx * iq
@@ -267,9 +274,10 @@ def _strip(
                 ek = math.exp(-kh) if kh < 40.0 else 0.0
                 if qs == 0.0:
                     tl = 0.0  # the target does not turn
+                elif kh > 1e-8:  # dt > 1.6: tan(lag/2) = tan(dpsi/2) (1 - exp(-kh)) / kh
+                    tl = (t0x * t1y - t0y * t1x) * (1.0 - ek) / (dt * kh)
                 else:
-                    fac = (1.0 - ek) / kh if kh > 1e-8 else 1.0 - 0.5 * kh
-                    tl = lag_tan(t0x * t1y - t0y * t1x, dt, fac)
+                    tl = (t0x * t1y - t0y * t1x) / dt * (1.0 - 0.5 * kh)
                 n0 = t0x * ey - t0y * ex
                 d0 = 1.0 + t0x * ex + t0y * ey
                 nn = n0 * ek - tl * d0
