@@ -56,6 +56,7 @@ from railmbs.core.errors import InputError
 from railmbs.core.interfaces import TangentialContactModel
 
 from .fastsim_strip import (
+    FASTMATH,
     FIELD_PX,
     FIELD_PY,
     FIELD_SLIP,
@@ -84,7 +85,7 @@ NX_MIN = 4
 POLE_WIDTH = 0.5
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def weighted_flexibility(
     a_m: float, b_m: float, xi: float, eta: float, phi: float, l1: float, l2: float, l3: float
 ) -> float:
@@ -97,7 +98,7 @@ def weighted_flexibility(
     return (abs(xi) * l1 + abs(eta) * l2 + abs(phi) * c * l3) / den
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _cluster_beta(rho: float) -> float:
     """beta with beta / sinh(beta) = rho (0 for rho >= 1): strength of the sinh clustering."""
     if rho >= 1.0:
@@ -116,7 +117,7 @@ def _cluster_beta(rho: float) -> float:
     return beta
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def fastsim_core(
     a_m: float,
     b_m: float,
@@ -274,7 +275,7 @@ def fastsim_core(
     return fx, fy, mz, power, min(1.0, slip_area / area)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def fastsim_kernel(
     a_m: float,
     b_m: float,

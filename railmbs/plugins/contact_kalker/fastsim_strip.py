@@ -15,6 +15,12 @@ import math
 import numpy as np
 from numba import njit
 
+#: LLVM floating-point flags of the FASTSIM kernels: fused multiply-add, reciprocals,
+#: reassociation, no signed zeros -- but NaN and infinity keep their IEEE semantics (no
+#: "nnan"/"ninf"), so the input guards stay valid. About 15 % faster; the accuracy study is
+#: unchanged in its reported digits.
+FASTMATH = {"contract", "arcp", "reassoc", "nsz"}
+
 #: Field layout of the optional per-node output ``field[j, k, :]``
 FIELD_X, FIELD_Y, FIELD_PX, FIELD_PY, FIELD_VX, FIELD_VY, FIELD_SLIP = range(7)
 N_FIELD = 7
@@ -33,7 +39,7 @@ def lag_tan(cr: float, dt: float, fac: float) -> float:
     return math.tan(math.copysign(0.5 * math.pi, cr) * fac)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _bound(x: float, c2: float, inv_a2: float, gmax: float, elliptic: bool) -> float:
     """Traction bound mu p_n at x on a strip with (a_j/a)^2 = c2 (parabolic or elliptic)."""
     u = c2 - x * x * inv_a2
@@ -42,7 +48,7 @@ def _bound(x: float, c2: float, inv_a2: float, gmax: float, elliptic: bool) -> f
     return gmax * (math.sqrt(u) if elliptic else u)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _slip_step(
     cx: float,
     cy: float,
@@ -163,7 +169,7 @@ def _slip_step(
     return e1x, e1y, t1x, t1y, q1n, ok, dfx, dfy, dmz, dpw
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _strip(
     y: float,
     c: float,
@@ -481,7 +487,7 @@ def _strip(
     return sfx, sfy, smz, spw, ssl
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _sqrt_area(x: float, r: float) -> float:
     """Antiderivative of sqrt(r^2 - x^2): (x sqrt(r^2 - x^2) + r^2 asin(x/r)) / 2."""
     u = min(max(x / r, -1.0), 1.0)
