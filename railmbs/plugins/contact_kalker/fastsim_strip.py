@@ -383,82 +383,36 @@ def _strip(
                         cturn = -(t0x * qx + t0y * q1y) / q1n
                         if cturn < 0.75:
                             nsub = min(8, 2 + int(4.0 * (0.75 - cturn)))
-                if nsub == 1:
-                    e1x, e1y, t1x, t1y, q1n, carried, d1, d2, d3, d4 = _slip_step(
-                        cx,
-                        cy,
-                        cabs,
-                        ex,
-                        ey,
-                        t0x,
-                        t0y,
-                        q0n,
-                        carried or t > 0.0,
-                        xc,
-                        xn,
-                        gn,
-                        y,
-                        qx,
-                        qy0,
-                        qs,
-                        gmax,
-                        aj,
-                        c2,
-                        inv_a2,
-                        elliptic,
-                        a_m,
-                    )
+                xa = xc
+                ax = cx
+                ay = cy
+                aab = cabs
+                ok = carried or t > 0.0
+                for isub in range(1, nsub + 1):
+                    if isub == nsub:  # the last (or only) sub-step ends on the node
+                        xb = xn
+                        gb = gn
+                    else:
+                        xb = xc - ls * isub / nsub
+                        gb = _bound(xb, c2, inv_a2, gmax, elliptic)
+                    e1x, e1y, t1x, t1y, q1n, ok, d1, d2, d3, d4 = _slip_step(
+                        ax, ay, aab, ex, ey, t0x, t0y, q0n, ok, xa, xb, gb, y, qx, qy0, qs,
+                        gmax, aj, c2, inv_a2, elliptic, a_m,
+                    )  # fmt: skip
                     sfx += d1
                     sfy += d2
                     smz += d3
                     spw += d4
-                else:
-                    xa = xc
-                    ax = cx
-                    ay = cy
-                    aab = cabs
-                    ok = carried or t > 0.0
-                    for isub in range(1, nsub + 1):
-                        xb = xc - ls * isub / nsub
-                        gb = _bound(xb, c2, inv_a2, gmax, elliptic)
-                        e1x, e1y, t1x, t1y, q1n, ok, d1, d2, d3, d4 = _slip_step(
-                            ax,
-                            ay,
-                            aab,
-                            ex,
-                            ey,
-                            t0x,
-                            t0y,
-                            q0n,
-                            ok,
-                            xa,
-                            xb,
-                            gb,
-                            y,
-                            qx,
-                            qy0,
-                            qs,
-                            gmax,
-                            aj,
-                            c2,
-                            inv_a2,
-                            elliptic,
-                            a_m,
-                        )
-                        sfx += d1
-                        sfy += d2
-                        smz += d3
-                        spw += d4
-                        ax = gb * e1x
-                        ay = gb * e1y
-                        aab = gb
-                        ex = e1x
-                        ey = e1y
-                        t0x = t1x
-                        t0y = t1y
-                        q0n = q1n
-                        xa = xb
-                    carried = ok
+                    ax = gb * e1x
+                    ay = gb * e1y
+                    aab = gb
+                    ex = e1x
+                    ey = e1y
+                    t0x = t1x
+                    t0y = t1y
+                    q0n = q1n
+                    xa = xb
+                carried = ok
                 nxp = gn * e1x
                 nyp = gn * e1y
                 ex = e1x
