@@ -58,6 +58,7 @@ ERR_PENETRATION = -2
 _XTOL_M = 1.0e-10
 _GRID_TOL_M = 1.0e-8  # fixed-point tolerance on the rail position while sampling [m]
 _FINE_TOL_M = 1.0e-13  # ... while refining a minimum [m]
+_DG_MAX_EVAL = 16  # evaluations of dG in the search for a shallow well between samples
 _SHOULDER_SLOPE = 0.02  # |dG/dy_w| below which a grid extremum of dG is examined [-]
 
 
@@ -241,21 +242,33 @@ def _refine(a, fa, b, fb, wb, wc, rb, rc, geo, dr, th, iw, ir, row):
 
 @njit(cache=True)
 def _dg_extremum(y0, f0, y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir):
-    """Extremum of dG/dy_w near the grid point y1 by successive parabolic interpolation
-    (Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 5); stops as soon as
+    """Extremum of dG/dy_w in the bracket [y0, y2] around the grid point y1, whose sample is
+    the most extreme of the three: successive parabolic interpolation safeguarded by golden
+    sections (Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 5), so that
+    a kink of dG (a curvature jump between profile segments) cannot stall it. Stops as soon as
     dG changes sign. Returns (y, dG) of the most extreme point found."""
     tmp = np.empty(_N_RES)
     sign = 1.0 if f1 < 0.0 else -1.0  # maximise sign * dG
-    for _ in range(5):
+    golden = 0.3819660112501051
+    step_prev = 0.0
+    for _ in range(_DG_MAX_EVAL):
+        if sign * f1 >= 0.0 or y2 - y0 < 1e-7:
+            break
+        # parabola through the three points; accepted if inside the bracket and the step is
+        # below half the one before last (Brent's test), otherwise a golden section of the
+        # larger part of the bracket
         den = (y1 - y0) * (f1 - f2) - (y1 - y2) * (f1 - f0)
-        if den == 0.0:
-            break
-        y = y1 - 0.5 * ((y1 - y0) ** 2 * (f1 - f2) - (y1 - y2) ** 2 * (f1 - f0)) / den
-        if not (min(y0, y2) < y < max(y0, y2)) or abs(y - y1) < 1e-7:
-            break
+        y = y1
+        ok = False
+        if den != 0.0:
+            y = y1 - 0.5 * ((y1 - y0) ** 2 * (f1 - f2) - (y1 - y2) ** 2 * (f1 - f0)) / den
+            ok = y0 < y < y2 and abs(y - y1) < 0.5 * step_prev and abs(y - y1) > 1e-8
+        if not ok:
+            y = y1 + golden * (y2 - y1) if y2 - y1 > y1 - y0 else y1 - golden * (y1 - y0)
+        step_prev = abs(y - y1) if ok else max(y2 - y1, y1 - y0)
         iw, ir = _section(y, wb, wc, rb, rc, geo, dr, th, iw, ir, _GRID_TOL_M, tmp)
         f = tmp[_DG]
-        # keep the best point in the middle of the three
+        # keep the best point in the middle of the bracket
         if sign * f > sign * f1:
             if y < y1:
                 y2, f2 = y1, f1
@@ -266,8 +279,6 @@ def _dg_extremum(y0, f0, y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir):
             y0, f0 = y, f
         else:
             y2, f2 = y, f
-        if sign * f1 >= 0.0:
-            break
     return y1, f1
 
 

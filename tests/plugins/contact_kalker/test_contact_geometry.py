@@ -94,6 +94,7 @@ def test_lateral_mirror_swaps_sides(geo_all, y, z, roll, yaw):
 )
 @example(y=0.004112432805826787, z=0.0, roll=0.0, yaw=0.0, side="left")  # inflection
 @example(y=0.0, z=0.0, roll=0.0006429221247255998, yaw=0.00390625, side="left")  # shallow well
+@example(y=-0.0003034708490965085, z=0.0, roll=0.0, yaw=0.0, side="left")  # 31 nm well at a kink
 def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     """Second method: dense sampling of the wheel surface (numpy) finds the same minima.
 
@@ -103,9 +104,9 @@ def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     lies within 3 mm (two grid steps) of a point found and is within 1 µm as deep -- a
     nearly flat (conformal) stretch of the gap, one contact zone for the contact mechanics.
     Reference minima whose well is shallower than the reference's own gap accuracy (3e-8 m)
-    are not required: at an inflection of the gap (left wheel, y = 4.1124 mm, y_w = -27.0 mm)
-    the brute force shows a 3 nm well where the exact slope of the gap stays negative
-    (dG/dy_w = -2.3e-4), i.e. sampling noise, and far below any Hertz approach."""
+    are not required (a well just born at an inflection of the gap, left wheel, y = 4.1124 mm,
+    y_w = -27.0 mm, is a few nm deep); the 31 nm well at y_w = -6.9 mm for y = -0.30 mm, next
+    to a kink of the slope of the gap, is."""
     pos, rot = geo_all.wheelset_pose(y, z, roll, yaw)
     args = (geo_all.wheel_arrays, geo_all.rail_arrays, geo_all.placement[side], pos, rot)
     ref_all = contact_minima_numpy(*args)
@@ -116,9 +117,13 @@ def test_search_matches_brute_force(geo_all, y, z, roll, yaw, side):
     out = out[out[:, R.PENETRATION_M] > -1e-3]
     for r in out:  # shallow wells found by the search must be reference minima as well
         k = int(np.argmin(np.abs(ref_all[:, 0] - r[R.Y_WHEEL_M])))
-        assert r[R.Y_WHEEL_M] == pytest.approx(ref_all[k, 0], abs=5e-6)
+        deep = ref.size and np.min(np.abs(ref[:, 0] - ref_all[k, 0])) < 1e-9
+        # the bottom of a well shallower than 3e-8 m is flat over tens of µm (the gap changes by
+        # ~1 nm over 30 µm there): its position is only defined to that
+        tol = 5e-6 if deep else 5e-5
+        assert r[R.Y_WHEEL_M] == pytest.approx(ref_all[k, 0], abs=tol)
         assert r[R.PENETRATION_M] == pytest.approx(ref_all[k, 2], abs=3e-8)
-        assert r[R.Y_RAIL_M] == pytest.approx(ref_all[k, 3], abs=5e-6)
+        assert r[R.Y_RAIL_M] == pytest.approx(ref_all[k, 3], abs=tol)
     for m in ref:
         d = np.abs(out[:, R.Y_WHEEL_M] - m[0])
         if d.size and d.min() < 5e-6:
