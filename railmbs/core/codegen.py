@@ -303,28 +303,32 @@ def _dependency_digest(source: str) -> str:
     names = set(re.findall(r"^from ([\w.]+) import", source, flags=re.M))
     names.discard("numba")
     names.discard("numpy")
+    # transitive closure within each kernel's top-level package: a kernel inlines its callees,
+    # which may live in other modules (e.g. FASTSIM's strip march called by the contact element)
     seen: set[str] = set()
-    h = hashlib.sha1()
-    for name in sorted(names):
+    todo = sorted(names)
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
         mod = sys.modules.get(name) or importlib.import_module(name)
         top = name.split(".")[0]
-        deps = {name}
         for value in vars(mod).values():
             dep = (
                 value.__name__
                 if isinstance(value, ModuleType)
                 else getattr(value, "__module__", None)
             )
-            if isinstance(dep, str) and dep.split(".")[0] == top:
-                deps.add(dep)
-        for dep in sorted(deps):
-            if dep in seen:
-                continue
-            seen.add(dep)
-            path = getattr(sys.modules.get(dep), "__file__", None)
-            if path and os.path.exists(path):
-                h.update(dep.encode())
-                h.update(Path(path).read_bytes())
+            if isinstance(dep, str) and dep.split(".")[0] == top and dep not in seen:
+                if dep in sys.modules:
+                    todo.append(dep)
+    h = hashlib.sha1()
+    for dep in sorted(seen):
+        path = getattr(sys.modules.get(dep), "__file__", None)
+        if path and os.path.exists(path):
+            h.update(dep.encode())
+            h.update(Path(path).read_bytes())
     return h.hexdigest()
 
 
