@@ -22,7 +22,8 @@ the 3-D geometry, paper §4.1):
 3. ``dG/dy_w`` is sampled on a lateral grid over the part of the wheel that lies above the rail
    (1.5 mm spacing); every sign change from - to + brackets a local minimum of the gap, which
    is refined by the Illinois regula falsi to 1e-10 m. Where ``dG/dy_w`` comes close to zero
-   without changing sign, a few parabolic steps look for a shallow well between the samples.
+   without changing sign, a safeguarded parabolic (Brent) search looks for a shallow well
+   between the samples.
    Minima closer than ``MERGE_TOL_M`` are merged.
 4. At a minimum the tangent planes of wheel and rail are parallel; the penetration along the
    common normal is ``-G cos(delta_r)`` (``delta_r``: normal angle in the rail frame), exact to
@@ -367,7 +368,7 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
                 and ((f1 < 0.0 and f0 < f1 > f2) or (f1 > 0.0 and f0 > f1 < f2))
             ):
                 # dG/dy_w approaches zero without a sign change: a shallow well of G may lie
-                # between the grid points; locate the extremum of dG by parabolic steps
+                # between the grid points; locate the extremum of dG (Brent)
                 ys, fs = _dg_extremum(y0, f0, y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir)
                 if f1 < 0.0 and fs >= 0.0:  # dG: - + -, the minimum is at the first root
                     _refine(y0, f0, ys, fs, wb, wc, rb, rc, geo, dr, th, iw, ir, cand[n_cand])
