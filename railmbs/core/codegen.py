@@ -1,6 +1,7 @@
 """Build-time generation of the compiled step functions for a set of element types.
 
-The right-hand side, the observers and the integrators (RK4, Dormand-Prince 5(4)) are emitted
+The right-hand side, the observers and the integrators (RK4, Dormand-Prince 5(4), the
+linearly implicit Rosenbrock ROS2 for stiff systems) are emitted
 as Python source that calls the module-level ``@njit`` kernels of the body, force-element and
 observer types present in a model, written to a cache directory keyed by a hash of the source,
 imported and compiled with ``cache=True``. A model with the same set of types reuses the
@@ -204,6 +205,146 @@ def run_dopri5(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x,
         else:
             nrej += 1
             h = hs * max(0.2, 0.9 * err ** -0.2)
+    return 0, nacc, nout, h, t, nrej
+
+
+@njit(cache=True)
+def run_ros2(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x, obs, {ARGS}):
+    """Linearly implicit Rosenbrock method ROS2 for stiff systems (Verwer, Spee, Blom &
+    Hundsdorfer, SIAM J. Sci. Comput. 20 (1999) 1456-1480): second order, L-stable,
+    gamma = 1 + 1/sqrt(2); the time is treated as a state (non-autonomous form, Hairer &
+    Wanner, Solving ODEs II, 1996, IV.7). The Jacobian is formed by forward differences once
+    per step (n + 1 right-hand sides) and W = I - gamma h J is inverted once per step; the
+    embedded first-order solution x + h k1 controls the step. Steps are clipped to the output
+    grid and to t1 like run_dopri5. Returns (status, accepted steps, outputs written, next step
+    size, time reached, rejected)."""
+    gam = 1.0 + 1.0 / np.sqrt(2.0)
+    n2 = x.shape[0]
+    f0 = np.empty(n2)
+    f1 = np.empty(n2)
+    ft = np.empty(n2)
+    k1 = np.empty(n2)
+    k2 = np.empty(n2)
+    xt = np.empty(n2)
+    xn = np.empty(n2)
+    jac = np.empty((n2, n2))
+    wmat = np.empty((n2, n2))
+    aux0 = np.empty(aux.shape[0])
+    t = t0
+    h = h0
+    nacc = 0
+    nrej = 0
+    nout = 0
+    kout = 0
+    if out_dt > 0.0 and nout < out_t.shape[0]:
+        out_t[0] = t
+        for i in range(n2):
+            out_x[0, i] = x[i]
+        nout = 1
+        kout = 1
+    fresh = False  # Jacobian at the current (t, x) available
+    while t < t1:
+        if nacc + nrej >= max_steps:
+            return 3, nacc, nout, h, t, nrej
+        target = t1
+        is_out = False
+        if out_dt > 0.0:
+            tk = t0 + kout * out_dt
+            if tk <= t1 * (1.0 + 1e-14):
+                target = min(tk, t1)
+                is_out = True
+        hs = h
+        last = False
+        if t + hs >= target - 1e-12 * abs(target):
+            hs = target - t
+            last = True
+        if hs < hmin:
+            return 2, nacc, nout, h, t, nrej
+        if not fresh:
+            rhs(t, x, f0, {ARGS})
+            for i in range(aux.shape[0]):
+                aux0[i] = aux[i]
+            for j in range(n2):
+                dj = 1.4901161193847656e-08 * max(abs(x[j]), 1e-3)
+                for i in range(n2):
+                    xt[i] = x[i]
+                xt[j] = x[j] + dj
+                rhs(t, xt, f1, {ARGS})
+                for i in range(n2):
+                    jac[i, j] = (f1[i] - f0[i]) / dj
+            dt_ = 1.4901161193847656e-08 * max(abs(t), 1e-3)
+            rhs(t + dt_, x, f1, {ARGS})
+            for i in range(n2):
+                ft[i] = (f1[i] - f0[i]) / dt_
+            fresh = True
+        for i in range(n2):
+            for j in range(n2):
+                wmat[i, j] = -gam * hs * jac[i, j]
+            wmat[i, i] += 1.0
+        winv = np.linalg.inv(wmat)
+        # stage 1: W k1 = f(t, x) + gamma h f_t
+        for i in range(n2):
+            xt[i] = f0[i] + gam * hs * ft[i]
+        for i in range(n2):
+            acc = 0.0
+            for j in range(n2):
+                acc += winv[i, j] * xt[j]
+            k1[i] = acc
+        # stage 2: W k2 = f(t + h, x + h k1) - 2 k1 - gamma h f_t
+        for i in range(n2):
+            xt[i] = x[i] + hs * k1[i]
+        rhs(t + hs, xt, f1, {ARGS})
+        for i in range(n2):
+            f1[i] = f1[i] - 2.0 * k1[i] - gam * hs * ft[i]
+        for i in range(n2):
+            acc = 0.0
+            for j in range(n2):
+                acc += winv[i, j] * f1[j]
+            k2[i] = acc
+        # error estimate x_new - (x + h k1), filtered by W^-1 so that decayed stiff components
+        # do not limit the step (Shampine, "Implementation of Rosenbrock methods", ACM TOMS 8
+        # (1982) 93-113; as in Hairer & Wanner's RADAU5)
+        for i in range(n2):
+            xn[i] = x[i] + hs * (1.5 * k1[i] + 0.5 * k2[i])
+            f1[i] = 0.5 * hs * (k1[i] + k2[i])
+        err = 0.0
+        for i in range(n2):
+            acc = 0.0
+            for j in range(n2):
+                acc += winv[i, j] * f1[j]
+            sc = atol + rtol * max(abs(x[i]), abs(xn[i]))
+            ei = acc / sc
+            err += ei * ei
+        err = (err / n2) ** 0.5
+        if not (err == err):
+            err = 1e10
+        if err <= 1.0:
+            observe(t, hs, x, aux0, slow, obs, {OARGS})
+            for i in range(n2):
+                x[i] = xn[i]
+            fresh = False
+            if last:
+                t = target
+            else:
+                t = t + hs
+            nacc += 1
+            if not _finite(x):
+                return 1, nacc, nout, h, t, nrej
+            fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.5))
+            hnew = hs * fac
+            if last:
+                hnew = max(h, hnew)
+            h = hnew
+            if last and is_out:
+                if nout < out_t.shape[0]:
+                    out_t[nout] = t
+                    for i in range(n2):
+                        out_x[nout, i] = x[i]
+                    nout += 1
+                kout += 1
+        else:
+            nrej += 1
+            h = hs * max(0.2, 0.9 * err ** -0.5)
     return 0, nacc, nout, h, t, nrej
 
 

@@ -411,9 +411,10 @@ class CompiledModel:
     ) -> IntegrationOutput:
         """Integrate from ``t0_s`` to ``t1_s`` in one compiled call; ``x`` is updated in place.
 
-        ``method``: ``"rk4"`` (fixed step ``dt_s``) or ``"dopri5"`` (adaptive, tolerances
-        ``rtol``/``atol``, first step ``step0_s``). Outputs every ``output_dt_s`` (``None``:
-        start and end only).
+        ``method``: ``"rk4"`` (fixed step ``dt_s``), ``"dopri5"`` (adaptive, tolerances
+        ``rtol``/``atol``, first step ``step0_s``) or ``"ros2"`` (adaptive, linearly implicit,
+        L-stable: for stiff models, e.g. stiff track or contact springs; one numerical Jacobian
+        per step). Outputs every ``output_dt_s`` (``None``: start and end only).
         """
         if not (np.isfinite(t0_s) and np.isfinite(t1_s) and t1_s >= t0_s):
             raise InputError(
@@ -441,13 +442,14 @@ class CompiledModel:
             return IntegrationOutput(
                 x, t_end, out_t[:nw], out_x[:nw], steps, 0, float(dt_s), status
             )
-        if method == "dopri5":
+        if method in ("dopri5", "ros2"):
             out_dt = span if output_dt_s is None else float(output_dt_s)
             nout = int(np.floor(span / out_dt + 1e-9)) + 2 if out_dt > 0 else 1
             out_t = np.zeros(nout)
             out_x = np.zeros((nout, x.size))
             h0 = step0_s if step0_s else self._initial_step(t0_s, x, rtol, atol, span)
-            status, steps, nw, hnext, t_end, nrej = self.kernels.run_dopri5(
+            run = self.kernels.run_dopri5 if method == "dopri5" else self.kernels.run_ros2
+            status, steps, nw, hnext, t_end, nrej = run(
                 float(t0_s),
                 float(t1_s),
                 float(h0),
@@ -465,7 +467,7 @@ class CompiledModel:
             return IntegrationOutput(
                 x, float(t_end), out_t[:nw], out_x[:nw], steps, nrej, float(hnext), status
             )
-        raise InputError(f"integrate: unknown method '{method}'; valid: rk4, dopri5")
+        raise InputError(f"integrate: unknown method '{method}'; valid: rk4, dopri5, ros2")
 
     def _initial_step(self, t0, x, rtol, atol, span):
         # Hairer, Norsett & Wanner (1993), II.4, starting step size

@@ -9,7 +9,7 @@ parameters and run settings; every key carries its unit::
     speed_m_s = 30.0
     [run]
     windows = 20
-    method = "rk4"                    # or "dopri5"
+    method = "rk4"                    # or "dopri5", "ros2" (stiff)
     dt_s = 1e-4
 """
 
@@ -59,7 +59,7 @@ class Scenario:
     windows : int
         Number of windows of a full run.
     integrator : dict
-        ``method`` (rk4 | dopri5), ``dt_s`` or ``rtol``/``atol``.
+        ``method`` (rk4 | dopri5 | ros2), ``dt_s`` or ``rtol``/``atol``.
     output_dt_s : float or None
         Interval of stored time-series outputs [s] (None: only window ends).
     parameters : dict
@@ -152,9 +152,9 @@ def apply_run_settings(scenario: Scenario, run: Mapping[str, Any], where: str) -
         elif key == "settle_s":
             scenario.settle_s = val
         else:
-            if key == "method" and val not in ("rk4", "dopri5"):
+            if key == "method" and val not in ("rk4", "dopri5", "ros2"):
                 raise InputError(
-                    f"{where}: key 'run.method' must be 'rk4' or 'dopri5', got {value!r}"
+                    f"{where}: key 'run.method' must be 'rk4', 'dopri5' or 'ros2', got {value!r}"
                 )
             scenario.integrator[key] = val
 

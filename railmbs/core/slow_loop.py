@@ -54,7 +54,7 @@ class SlowLoop:
             x,
             method=method,
             output_dt_s=sc.output_dt_s,
-            step0_s=h if method == "dopri5" and h > 0 else None,
+            step0_s=h if method in ("dopri5", "ros2") and h > 0 else None,
             **integ,
         )
 
