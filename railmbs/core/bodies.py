@@ -91,9 +91,18 @@ def rigid_kin(t, y, yd, bi, bf, mk_par, mk_pos, mk_rot, mk_vel, mk_omg):
                 rs[r] = R[r, 0] * mk_par[m, 0] + R[r, 1] * mk_par[m, 1] + R[r, 2] * mk_par[m, 2]
                 mk_pos[m, r] = q[r] + rs[r]
                 mk_omg[m, r] = om[r]
-            if mk_par[m, 3] == 1.0 and mk_par[m, 7] == 1.0 and mk_par[m, 11] == 1.0:
-                # marker axes parallel to the body axes (a rotation matrix with unit diagonal
-                # is the identity): R_m = R
+            if (
+                mk_par[m, 3] == 1.0
+                and mk_par[m, 7] == 1.0
+                and mk_par[m, 11] == 1.0
+                and mk_par[m, 4] == 0.0
+                and mk_par[m, 5] == 0.0
+                and mk_par[m, 6] == 0.0
+                and mk_par[m, 8] == 0.0
+                and mk_par[m, 9] == 0.0
+                and mk_par[m, 10] == 0.0
+            ):
+                # marker axes exactly parallel to the body axes: R_m = R
                 for r in range(3):
                     for c in range(3):
                         mk_rot[m, r, c] = R[r, c]

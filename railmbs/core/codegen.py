@@ -436,9 +436,11 @@ def cache_dir() -> Path:
 
 
 def _dependency_digest(source: str) -> str:
-    """Hash of the files of the modules that ``source`` imports (and of their own imports from
-    the same top-level package), so that a changed kernel never runs from a stale cache: numba
-    checks only the timestamp of the file that defines a cached function, not of its callees."""
+    """Hash of the files of the modules that ``source`` imports and, transitively, of their
+    imports from the same top-level package: the generated module gets a new name (and is
+    compiled anew) whenever one of them changes. numba checks only the timestamp of the file
+    that defines a cached function, not of its callees, so the kernels it links may still come
+    from their own stale caches after an edit of a callee in another file (docs/core.md)."""
     import re
 
     names = set(re.findall(r"^from ([\w.]+) import", source, flags=re.M))

@@ -447,7 +447,8 @@ class CompiledModel:
             nout = int(np.floor(span / out_dt + 1e-9)) + 2 if out_dt > 0 else 1
             out_t = np.zeros(nout)
             out_x = np.zeros((nout, x.size))
-            h0 = step0_s if step0_s else self._initial_step(t0_s, x, rtol, atol, span)
+            order = 5 if method == "dopri5" else 2
+            h0 = step0_s if step0_s else self._initial_step(t0_s, x, rtol, atol, span, order)
             run = self.kernels.run_dopri5 if method == "dopri5" else self.kernels.run_ros2
             status, steps, nw, hnext, t_end, nrej = run(
                 float(t0_s),
@@ -469,8 +470,8 @@ class CompiledModel:
             )
         raise InputError(f"integrate: unknown method '{method}'; valid: rk4, dopri5, ros2")
 
-    def _initial_step(self, t0, x, rtol, atol, span):
-        # Hairer, Norsett & Wanner (1993), II.4, starting step size
+    def _initial_step(self, t0, x, rtol, atol, span, order=5):
+        # Hairer, Norsett & Wanner (1993), II.4, starting step size for a method of ``order``
         f0 = self.rhs(t0, x)
         sc = atol + rtol * np.abs(x)
         d0 = np.sqrt(np.mean((x / sc) ** 2))
@@ -479,7 +480,7 @@ class CompiledModel:
         h0 = min(h0, span if span > 0 else h0)
         f1 = self.rhs(t0 + h0, x + h0 * f0)
         d2 = np.sqrt(np.mean(((f1 - f0) / sc) ** 2)) / h0
-        h1 = max(1e-6, h0 * 1e-3) if max(d1, d2) <= 1e-15 else (0.01 / max(d1, d2)) ** 0.2
+        h1 = max(1e-6, h0 * 1e-3) if max(d1, d2) <= 1e-15 else (0.01 / max(d1, d2)) ** (1.0 / order)
         return float(min(100 * h0, h1, span if span > 0 else h1))
 
     def simulate(

@@ -10,7 +10,9 @@ function's stack frame (LLVM ``alloca`` in its entry block) and returns a pointe
 
 ``n`` must be a compile-time integer literal. The memory lives as long as the function whose
 frame holds it: never return such an array or store it beyond the call. Its contents start
-undefined, like ``np.empty``.
+undefined, like ``np.empty``. There is one reservation per call site: inside a loop every
+iteration gets the same memory, so an array kept from an earlier iteration is overwritten by
+the next (declare work arrays once, before the loop, as the kernels do).
 """
 
 from __future__ import annotations

@@ -107,7 +107,7 @@ def _cluster_beta(rho: float) -> float:
     # b <- asinh(b / rho), which keeps it above the root, then Newton on the concave
     # g(b) = b - rho sinh(b), which converges monotonically from the right
     beta = math.asinh(math.sqrt(6.0 * (1.0 / rho - 1.0)) / rho)
-    for _ in range(5):
+    for _ in range(30):  # 3-6 steps for rho in [1e-3, 1); more for extreme spin
         e = math.exp(beta)
         g = beta - rho * 0.5 * (e - 1.0 / e)
         dg = 1.0 - rho * 0.5 * (e + 1.0 / e)

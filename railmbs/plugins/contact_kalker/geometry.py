@@ -256,8 +256,8 @@ def _dg_extremum(y0, f0, y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir):
         if sign * f1 >= 0.0 or y2 - y0 < 1e-7:
             break
         # parabola through the three points; accepted if inside the bracket and the step is
-        # below half the one before last (Brent's test), otherwise a golden section of the
-        # larger part of the bracket
+        # below half the previous one (a simplified form of Brent's test, which compares with
+        # the step before last), otherwise a golden section of the larger part of the bracket
         den = (y1 - y0) * (f1 - f2) - (y1 - y2) * (f1 - f0)
         y = y1
         ok = False
@@ -580,8 +580,9 @@ def contact_minima_numpy(
     angles (``n_theta`` in ±``theta_max_rad``); the vertical gap to the rail (rail frame) is
     minimised over the angle by a parabola through the three best samples, local minima over
     the profile position are refined by a parabola as well. ``min_depth_m`` drops the minima
-    whose well is shallower than that [m]: the gap rises by less than it towards the lower of
-    the two neighbouring maxima (or ends of the sampled range), a numerically flat stretch.
+    whose well is shallower than that [m]: walking from the minimum to either side until the
+    gap falls below its value again (or the sampled range ends), the smaller of the two rises
+    is below ``min_depth_m`` -- a numerically flat stretch.
 
     Returns
     -------

@@ -219,3 +219,15 @@ def test_bad_input(pair, geo):
     rb, rc = geo.rail_arrays
     n = contact_points(wb, wc, rb, rc, 1.0, placement_array(pair, "right"), pos, rot, 0.0, out)
     assert n == ERR_NONFINITE
+
+
+def test_search_finds_a_shallow_well_at_a_slope_kink(geo_all):
+    """Left wheel, wheelset 0.30 mm to the right: besides the tread contact at y_w = 4.4 mm the
+    gap has a 31 nm deep local minimum at y_w = -6.92 mm, next to a kink of dG/dy_w where
+    profile segments join (exact gap: minimum 2.08585e-4 m at -6.91 mm, maximum 2.08616e-4 m
+    at -6.66 mm). The grid samples (1.5 mm) straddle it with dG < 0 on both sides."""
+    out = geo_all.search("left", -0.0003034708490965085)
+    yw = out[:, R.Y_WHEEL_M]
+    assert np.any(np.abs(yw + 6.918e-3) < 2e-5), yw
+    k = int(np.argmin(np.abs(yw + 6.918e-3)))
+    assert out[k, R.PENETRATION_M] == pytest.approx(-2.0846e-4, abs=5e-8)
