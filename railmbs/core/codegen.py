@@ -22,6 +22,36 @@ from types import ModuleType
 
 _TEMPLATE_INTEGRATORS = '''
 @njit(cache=True)
+def _clipped_step(t, h, t0, t1, out_dt, kout):
+    """Step from t [s] of size h clipped to land on the next output time t0 + kout * out_dt
+    and on t1: (step, target time, clipped?, target is an output time?)."""
+    target = t1
+    is_out = False
+    if out_dt > 0.0:
+        tk = t0 + kout * out_dt
+        if tk <= t1 * (1.0 + 1e-14):
+            target = min(tk, t1)
+            is_out = True
+    hs = h
+    last = False
+    if t + hs >= target - 1e-12 * abs(target):
+        hs = target - t
+        last = True
+    return hs, target, last, is_out
+
+
+@njit(cache=True)
+def _store_output(t, x, out_t, out_x, nout):
+    """Write (t, x) as output row nout if there is room; returns the new row count."""
+    if nout < out_t.shape[0]:
+        out_t[nout] = t
+        for i in range(x.shape[0]):
+            out_x[nout, i] = x[i]
+        nout += 1
+    return nout
+
+
+@njit(cache=True)
 def _finite(x):
     for i in range(x.shape[0]):
         v = x[i]
@@ -123,11 +153,8 @@ def run_dopri5(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x,
     nrej = 0
     nout = 0
     kout = 0
-    if out_dt > 0.0 and nout < out_t.shape[0]:
-        out_t[0] = t
-        for i in range(n2):
-            out_x[0, i] = x[i]
-        nout = 1
+    if out_dt > 0.0:
+        nout = _store_output(t, x, out_t, out_x, 0)
         kout = 1
     rhs(t, x, k1, {ARGS})
     for i in range(aux.shape[0]):
@@ -135,18 +162,7 @@ def run_dopri5(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x,
     while t < t1:
         if nacc + nrej >= max_steps:
             return 3, nacc, nout, h, t, nrej
-        target = t1
-        is_out = False
-        if out_dt > 0.0:
-            tk = t0 + kout * out_dt
-            if tk <= t1 * (1.0 + 1e-14):
-                target = min(tk, t1)
-                is_out = True
-        hs = h
-        last = False
-        if t + hs >= target - 1e-12 * abs(target):
-            hs = target - t
-            last = True
+        hs, target, last, is_out = _clipped_step(t, h, t0, t1, out_dt, kout)
         if hs < hmin:
             return 2, nacc, nout, h, t, nrej
         for i in range(n2):
@@ -196,11 +212,7 @@ def run_dopri5(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x,
                 hnew = max(h, hnew)
             h = hnew
             if last and is_out:
-                if nout < out_t.shape[0]:
-                    out_t[nout] = t
-                    for i in range(n2):
-                        out_x[nout, i] = x[i]
-                    nout += 1
+                nout = _store_output(t, x, out_t, out_x, nout)
                 kout += 1
         else:
             nrej += 1
@@ -236,28 +248,14 @@ def run_ros2(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x, o
     nrej = 0
     nout = 0
     kout = 0
-    if out_dt > 0.0 and nout < out_t.shape[0]:
-        out_t[0] = t
-        for i in range(n2):
-            out_x[0, i] = x[i]
-        nout = 1
+    if out_dt > 0.0:
+        nout = _store_output(t, x, out_t, out_x, 0)
         kout = 1
     fresh = False  # Jacobian at the current (t, x) available
     while t < t1:
         if nacc + nrej >= max_steps:
             return 3, nacc, nout, h, t, nrej
-        target = t1
-        is_out = False
-        if out_dt > 0.0:
-            tk = t0 + kout * out_dt
-            if tk <= t1 * (1.0 + 1e-14):
-                target = min(tk, t1)
-                is_out = True
-        hs = h
-        last = False
-        if t + hs >= target - 1e-12 * abs(target):
-            hs = target - t
-            last = True
+        hs, target, last, is_out = _clipped_step(t, h, t0, t1, out_dt, kout)
         if hs < hmin:
             return 2, nacc, nout, h, t, nrej
         if not fresh:
@@ -336,11 +334,7 @@ def run_ros2(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x, o
                 hnew = max(h, hnew)
             h = hnew
             if last and is_out:
-                if nout < out_t.shape[0]:
-                    out_t[nout] = t
-                    for i in range(n2):
-                        out_x[nout, i] = x[i]
-                    nout += 1
+                nout = _store_output(t, x, out_t, out_x, nout)
                 kout += 1
         else:
             nrej += 1

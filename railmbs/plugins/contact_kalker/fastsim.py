@@ -338,6 +338,12 @@ class Fastsim(TangentialContactModel):
         self.ny = int(ny)
         self.elliptic_bound = bool(elliptic_bound)
 
+    @staticmethod
+    def _checked(*args: float) -> tuple[float, ...]:
+        """The ten inputs of :meth:`solve` validated and as floats."""
+        validate_tangential_inputs("fastsim", *args)
+        return tuple(float(v) for v in args)
+
     def solve(
         self,
         a_m: float,
@@ -356,34 +362,10 @@ class Fastsim(TangentialContactModel):
         Returns ``fx_n``, ``fy_n``, ``mz_n_m``, ``frictional_power_w`` (Σ traction x slip
         velocity), ``creep_power_w`` (``-V (Fx xi + Fy eta + Mz phi)``) and ``slip_area_share``.
         """
-        validate_tangential_inputs(
-            "fastsim",
-            a_m,
-            b_m,
-            xi,
-            eta,
-            phi_per_m,
-            normal_force_n,
-            mu,
-            shear_modulus_pa,
-            poisson,
-            speed_m_s,
+        args = self._checked(
+            a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s
         )
-        fx, fy, mz, pw, share = fastsim_kernel(
-            float(a_m),
-            float(b_m),
-            float(xi),
-            float(eta),
-            float(phi_per_m),
-            float(normal_force_n),
-            float(mu),
-            float(shear_modulus_pa),
-            float(poisson),
-            float(speed_m_s),
-            self.nx,
-            self.ny,
-            self.elliptic_bound,
-        )
+        fx, fy, mz, pw, share = fastsim_kernel(*args, self.nx, self.ny, self.elliptic_bound)
         return {
             "fx_n": fx,
             "fy_n": fy,
@@ -411,40 +393,13 @@ class Fastsim(TangentialContactModel):
         Keys ``x_m``, ``y_m``, ``px_pa``, ``py_pa`` (traction on the wheel), ``vx_m_s``,
         ``vy_m_s`` (slip velocity of the wheel relative to the rail) and ``slip`` (bool).
         """
-        validate_tangential_inputs(
-            "fastsim",
-            a_m,
-            b_m,
-            xi,
-            eta,
-            phi_per_m,
-            normal_force_n,
-            mu,
-            shear_modulus_pa,
-            poisson,
-            speed_m_s,
+        a, b, xi_, eta_, phi, fn, mu_, g, nu, v = self._checked(
+            a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s
         )
         out = np.zeros((self.ny, self.nx + 1, N_FIELD))
-        l1, l2, l3 = flexibilities_nb(
-            float(a_m), float(b_m), float(shear_modulus_pa), float(poisson)
-        )
-        fastsim_core(
-            float(a_m),
-            float(b_m),
-            float(xi),
-            float(eta),
-            float(phi_per_m),
-            float(normal_force_n),
-            float(mu),
-            l1,
-            l2,
-            l3,
-            float(speed_m_s),
-            self.nx,
-            self.ny,
-            self.elliptic_bound,
-            out,
-        )
+        l1, l2, l3 = flexibilities_nb(a, b, g, nu)
+        fastsim_core(a, b, xi_, eta_, phi, fn, mu_, l1, l2, l3, v, self.nx, self.ny,
+                     self.elliptic_bound, out)  # fmt: skip
         return {
             "x_m": out[:, :, FIELD_X],
             "y_m": out[:, :, FIELD_Y],
