@@ -41,6 +41,18 @@ def _clipped_step(t, h, t0, t1, out_dt, kout):
 
 
 @njit(cache=True)
+def _new_step_size(hs, h, err, clipped, expo):
+    """Next step size after an accepted step hs with scaled error err <= 1 (safety 0.9, growth
+    in [0.2, 5], exponent 1/(q+1) for an error estimate of order q); a step clipped to an output
+    time or window end keeps the controller's size h."""
+    fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-expo))
+    hnew = hs * fac
+    if clipped:
+        hnew = max(h, hnew)
+    return hnew
+
+
+@njit(cache=True)
 def _store_output(t, x, out_t, out_x, nout):
     """Write (t, x) as output row nout if there is room; returns the new row count."""
     if nout < out_t.shape[0]:
@@ -205,18 +217,13 @@ def run_dopri5(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x,
             nacc += 1
             if not _finite(x):
                 return 1, nacc, nout, h, t, nrej
-            fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
-            hnew = hs * fac
-            if last:
-                # a step clipped to an output point or window end keeps the controller's size
-                hnew = max(h, hnew)
-            h = hnew
+            h = _new_step_size(hs, h, err, last, 0.2)
             if last and is_out:
                 nout = _store_output(t, x, out_t, out_x, nout)
                 kout += 1
         else:
             nrej += 1
-            h = hs * max(0.2, 0.9 * err ** -0.2)
+            h = hs * max(0.2, 0.9 * err ** -0.2)  # rejected: shrink
     return 0, nacc, nout, h, t, nrej
 
 
@@ -328,17 +335,13 @@ def run_ros2(t0, t1, h0, rtol, atol, hmin, max_steps, x, out_dt, out_t, out_x, o
             nacc += 1
             if not _finite(x):
                 return 1, nacc, nout, h, t, nrej
-            fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.5))
-            hnew = hs * fac
-            if last:
-                hnew = max(h, hnew)
-            h = hnew
+            h = _new_step_size(hs, h, err, last, 0.5)
             if last and is_out:
                 nout = _store_output(t, x, out_t, out_x, nout)
                 kout += 1
         else:
             nrej += 1
-            h = hs * max(0.2, 0.9 * err ** -0.5)
+            h = hs * max(0.2, 0.9 * err ** -0.5)  # rejected: shrink
     return 0, nacc, nout, h, t, nrej
 
 
