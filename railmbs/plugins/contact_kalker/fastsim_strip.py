@@ -27,6 +27,26 @@ N_FIELD = 7
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def relaxed_direction(
+    n0: float, d0: float, ek: float, tl: float, t1x: float, t1y: float
+) -> tuple[float, float]:
+    """Traction direction at the end of a slip step: the target t1 rotated by the remaining
+    offset, whose half-angle tangent is (n0/d0) exp(-kh) combined with the lag tan ``tl``
+    (n0 = t0 x e, d0 = 1 + t0 . e at the start; see :func:`_slip_step`)."""
+    nn = n0 * ek - tl * d0
+    dd = d0 + n0 * ek * tl
+    r2 = nn * nn + dd * dd
+    if r2 > 0.0:
+        ir = 1.0 / r2
+        c1 = (dd * dd - nn * nn) * ir
+        s1 = 2.0 * nn * dd * ir
+    else:
+        c1 = 1.0
+        s1 = 0.0
+    return t1x * c1 - t1y * s1, t1x * s1 + t1y * c1
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def lag_tan(cr: float, dt: float, fac: float) -> float:
     """``tan(fac * atan2(cr, dt))`` for ``dt = 1 + cos(dpsi) >= 0``, ``cr = sin(dpsi)``: the
     tangent of the lag ``fac dpsi / 2`` of a slip step (see :func:`_slip_step`). Small turns
@@ -112,18 +132,7 @@ def _slip_step(
         dt = 1.0 + t0x * t1x + t0y * t1y
         fac = (1.0 - ek) / kh if kh > 1e-8 else 1.0 - 0.5 * kh
         tl = lag_tan(cr, dt, fac)
-        nn = n0 * ek - tl * d0
-        dd = d0 + n0 * ek * tl
-        r2 = nn * nn + dd * dd
-        if r2 > 0.0:
-            ir = 1.0 / r2
-            c1 = (dd * dd - nn * nn) * ir
-            s1 = 2.0 * nn * dd * ir
-        else:
-            c1 = 1.0
-            s1 = 0.0
-        e1x = t1x * c1 - t1y * s1
-        e1y = t1x * s1 + t1y * c1
+        e1x, e1y = relaxed_direction(n0, d0, ek, tl, t1x, t1y)
         ok = True
     else:  # Kalker's projection
         tn = math.sqrt(tx * tx + ty * ty)
@@ -286,18 +295,7 @@ def _strip(
                     tl = (t0x * t1y - t0y * t1x) / dt * (1.0 - 0.5 * kh)
                 n0 = t0x * ey - t0y * ex
                 d0 = 1.0 + t0x * ex + t0y * ey
-                nn = n0 * ek - tl * d0
-                dd = d0 + n0 * ek * tl
-                r2 = nn * nn + dd * dd
-                if r2 > 0.0:
-                    ir = 1.0 / r2
-                    c1 = (dd * dd - nn * nn) * ir
-                    s1 = 2.0 * nn * dd * ir
-                else:
-                    c1 = 1.0
-                    s1 = 0.0
-                e1x = t1x * c1 - t1y * s1
-                e1y = t1x * s1 + t1y * c1
+                e1x, e1y = relaxed_direction(n0, d0, ek, tl, t1x, t1y)
                 nxp = gn * e1x
                 nyp = gn * e1y
                 w1 = 0.5 * h
