@@ -338,12 +338,6 @@ class Fastsim(TangentialContactModel):
         self.ny = int(ny)
         self.elliptic_bound = bool(elliptic_bound)
 
-    @staticmethod
-    def _checked(*args: float) -> tuple[float, ...]:
-        """The ten inputs of :meth:`solve` validated and as floats."""
-        validate_tangential_inputs("fastsim", *args)
-        return tuple(float(v) for v in args)
-
     def solve(
         self,
         a_m: float,
@@ -362,9 +356,10 @@ class Fastsim(TangentialContactModel):
         Returns ``fx_n``, ``fy_n``, ``mz_n_m``, ``frictional_power_w`` (Σ traction x slip
         velocity), ``creep_power_w`` (``-V (Fx xi + Fy eta + Mz phi)``) and ``slip_area_share``.
         """
-        args = self._checked(
-            a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s
-        )
+        args = validate_tangential_inputs(
+            "fastsim", a_m, b_m, xi, eta, phi_per_m,
+            normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s,
+        )  # fmt: skip
         fx, fy, mz, pw, share = fastsim_kernel(*args, self.nx, self.ny, self.elliptic_bound)
         return {
             "fx_n": fx,
@@ -393,9 +388,10 @@ class Fastsim(TangentialContactModel):
         Keys ``x_m``, ``y_m``, ``px_pa``, ``py_pa`` (traction on the wheel), ``vx_m_s``,
         ``vy_m_s`` (slip velocity of the wheel relative to the rail) and ``slip`` (bool).
         """
-        a, b, xi_, eta_, phi, fn, mu_, g, nu, v = self._checked(
-            a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s
-        )
+        a, b, xi_, eta_, phi, fn, mu_, g, nu, v = validate_tangential_inputs(
+            "fastsim", a_m, b_m, xi, eta, phi_per_m,
+            normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s,
+        )  # fmt: skip
         out = np.zeros((self.ny, self.nx + 1, N_FIELD))
         l1, l2, l3 = flexibilities_nb(a, b, g, nu)
         fastsim_core(a, b, xi_, eta_, phi, fn, mu_, l1, l2, l3, v, self.nx, self.ny,

@@ -86,30 +86,11 @@ class LinearKalker(TangentialContactModel):
 
         ``mu`` is checked but does not enter (no saturation). ``slip_area_share`` is 0.
         """
-        validate_tangential_inputs(
-            "linear",
-            a_m,
-            b_m,
-            xi,
-            eta,
-            phi_per_m,
-            normal_force_n,
-            mu,
-            shear_modulus_pa,
-            poisson,
-            speed_m_s,
-        )
-        fx, fy, mz, pw = linear_kernel(
-            float(a_m),
-            float(b_m),
-            float(xi),
-            float(eta),
-            float(phi_per_m),
-            float(normal_force_n),
-            float(shear_modulus_pa),
-            float(poisson),
-            float(speed_m_s),
-        )
+        a, b, xi_, eta_, phi, fn, _mu, g, nu, v = validate_tangential_inputs(
+            "linear", a_m, b_m, xi, eta, phi_per_m,
+            normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s,
+        )  # fmt: skip
+        fx, fy, mz, pw = linear_kernel(a, b, xi_, eta_, phi, fn, g, nu, v)
         return {
             "fx_n": fx,
             "fy_n": fy,

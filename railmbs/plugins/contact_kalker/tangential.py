@@ -31,8 +31,9 @@ def validate_tangential_inputs(
     shear_modulus_pa: float,
     poisson: float,
     speed_m_s: float,
-) -> None:
-    """Raise :class:`InputError` (one line: item, field, value) for bad tangential-contact input."""
+) -> tuple[float, ...]:
+    """The ten tangential-contact inputs as floats, in the order given; raises
+    :class:`InputError` (one line: item, field, value) for bad input."""
     values = {
         "a_m": a_m,
         "b_m": b_m,
@@ -61,6 +62,7 @@ def validate_tangential_inputs(
         raise InputError(f"{item}: field 'speed_m_s' must be >= 0, got {speed_m_s!r}")
     if not 0.0 <= poisson <= 0.5:
         raise InputError(f"{item}: field 'poisson' must be in [0, 0.5], got {poisson!r}")
+    return tuple(float(v) for v in values.values())
 
 
 def creep_power_w(
