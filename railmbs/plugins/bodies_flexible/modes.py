@@ -27,6 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from railmbs.plugins.bodies_flexible.beam import NDOF, RotorFEModel
+from railmbs.plugins.bodies_flexible.whirl import circularise_eigenvectors, whirl_label, whirl_value
 
 _ORD = {1: "1st", 2: "2nd", 3: "3rd"}
 _PLANE_NAME = {"xz": "vertical", "xy": "horizontal"}
@@ -264,22 +265,28 @@ def modal_analysis(
     return ModalResult(fe, k, omega, vec, modes, clusters)
 
 
+def beam_orbit(fe: RotorFEModel):
+    """Orbit function of a beam-model displacement vector (see :mod:`.whirl`).
+
+    Pairs (uy, uz) weighted by the lumped masses [kg] and (ry, rz) by the lumped diametral
+    inertias [kg m^2].
+    """
+    m = fe.lumped_mass_kg
+    i_d = fe.lumped_inertia_kg_m2[:, 1]
+
+    def orbit(x: np.ndarray):
+        return ((x[1::NDOF], x[2::NDOF], m), (x[4::NDOF], x[5::NDOF], i_d))
+
+    return orbit
+
+
 def whirl_measure(fe: RotorFEModel, x: np.ndarray) -> float:
     """Signed orbit measure in [-1, 1] of a complex shape (+1 pure forward whirl).
 
     Sum over nodes of ``2 Im(a conj(b))`` for the pairs (uy, uz) and (ry, rz), weighted by
     the lumped masses / diametral inertias, over the sum of ``|a|^2 + |b|^2``.
     """
-    m = fe.lumped_mass_kg
-    i_d = fe.lumped_inertia_kg_m2[:, 1]
-    num = 0.0
-    den = 0.0
-    for (ia, ib), w in (((1, 2), m), ((4, 5), i_d)):
-        a = x[ia::NDOF]
-        b = x[ib::NDOF]
-        num += float(np.sum(w * 2.0 * np.imag(a * np.conj(b))))
-        den += float(np.sum(w * (np.abs(a) ** 2 + np.abs(b) ** 2)))
-    return num / den if den > 0 else 0.0
+    return whirl_value(beam_orbit(fe), x)
 
 
 @dataclass
@@ -321,7 +328,18 @@ def spinning_modes(
     a[r:, r:] = -speed_rad_s * basis.gyro_r
     lam, z = np.linalg.eig(a)
     keep = lam.imag > -1e-9
-    lam, z = lam[keep], z[:r, keep]
+    lam, z = lam[keep], z[:, keep]
+    if speed_rad_s != 0.0:
+        # a repeated eigenvalue (a pair that does not split) has no preferred basis: rotate it
+        # to its forward/backward combinations before classifying (see .whirl)
+        orbit = beam_orbit(basis.modal.fe)
+        vecs = basis.vectors
+
+        def orbit_eta(eta: np.ndarray):
+            return orbit(vecs @ eta)
+
+        z = circularise_eigenvectors(a, lam, z, orbit_eta, r)
+    z = z[:r]
     order = np.argsort(lam.imag)
     modal = basis.modal
     fe = modal.fe
@@ -338,8 +356,7 @@ def spinning_modes(
         phys = basis.vectors @ eta
         whirl = "none"
         if ref.kind in ("bending", "rigid", "suspension") and speed_rad_s != 0.0:
-            wm = whirl_measure(fe, phys)
-            whirl = "forward" if wm > 0.3 else "backward" if wm < -0.3 else "none"
+            whirl = whirl_label(whirl_measure(fe, phys))
         if ref.kind == "rigid" and f < 1.0:
             whirl = "none"
         label = label_for(ref.kind, ref.symmetry, ref.order, "none", whirl)

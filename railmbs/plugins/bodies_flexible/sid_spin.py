@@ -20,6 +20,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from railmbs.plugins.bodies_flexible.sid import SID
+from railmbs.plugins.bodies_flexible.whirl import circularise_eigenvectors, whirl_value
 
 _KINDS = ("torsion", "bending", "umbrella", "axial")
 
@@ -34,16 +35,27 @@ def parse_mode_name(name: str) -> dict:
     return {"kind": kind, "symmetry": sym, "plane": plane, "order": int(m[1]) if m else 0}
 
 
-def _whirl_sign(sid: SID, eta: np.ndarray) -> float:
+def sid_orbit(sid: SID):
+    """Orbit function of a modal-coordinate vector of ``sid`` (see :mod:`.whirl`).
+
+    Pairs (y, z) of the node translations and of the node rotations, unit weights.
+    """
     phi = sid.node_phi  # (nn, 3, nq)
     psi = sid.node_psi
-    num = den = 0.0
-    for arr in (phi, psi):
-        x = arr @ eta  # (nn, 3) complex
-        a, b = x[:, 1], x[:, 2]
-        num += float(np.sum(2.0 * np.imag(a * np.conj(b))))
-        den += float(np.sum(np.abs(a) ** 2 + np.abs(b) ** 2))
-    return num / den if den > 0 else 0.0
+    ones = np.ones(phi.shape[0])
+
+    def orbit(eta: np.ndarray):
+        out = []
+        for arr in (phi, psi):
+            x = arr @ eta  # (nn, 3) complex
+            out.append((x[:, 1], x[:, 2], ones))
+        return out
+
+    return orbit
+
+
+def _whirl_sign(sid: SID, eta: np.ndarray) -> float:
+    return whirl_value(sid_orbit(sid), eta)
 
 
 def sid_spinning_modes(sid: SID, speed_rad_s: float) -> list[dict]:
@@ -69,6 +81,8 @@ def sid_spinning_modes(sid: SID, speed_rad_s: float) -> list[dict]:
     minv = np.linalg.inv(sid.me)
     a = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-minv @ k_eff, -speed_rad_s * minv @ ge_x]])
     lam, z = np.linalg.eig(a)
+    # repeated eigenvalues: classify their forward/backward combinations (see .whirl)
+    z = circularise_eigenvectors(a, lam, z, sid_orbit(sid), nq)
     out = []
     f_spin = speed_rad_s / (2 * np.pi)
     for j in np.argsort(lam.imag):
