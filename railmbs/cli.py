@@ -50,6 +50,14 @@ def _configure_run(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="equivalent distance to cover [km] (scenarios that define it)",
     )
+    parser.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        default=None,
+        help="override a scenario parameter (repeatable; VALUE as in TOML, e.g. "
+        "spin=prescribed, brake_torque_n_m=2000)",
+    )
     parser.add_argument("--overwrite", action="store_true", help="replace an existing result file")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")

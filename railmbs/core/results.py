@@ -15,16 +15,26 @@ Layout::
     /observers/<name>     (k, size)       observer accumulators of each window
     /diagnostics/<key>    (k,)            scalars returned by slow processes
 
-``/windows`` attr ``complete`` (written last in each window) is the number of finished windows;
-anything beyond it (a window interrupted while being written) is ignored and overwritten on
-resume.
+    /settled/state        (n_state,)      state after the settle phase (start of window 0)
+    /settled/next_step_s  ()              integrator step size to start window 0 with [s]
+
+``/windows`` attr ``complete`` (written last in each window) is the number of finished windows.
+
+Crash safety (write, then rename): every change of the file is made on a copy
+(``<file>.partial``) that replaces the file only once it is complete, flushed and synced
+(``os.replace``, atomic on POSIX and Windows). A run killed at any moment, also in the middle
+of an HDF5 write, leaves the last complete file; a stale ``.partial`` is ignored and replaced.
+The copy costs one file copy per window (about 10 ms for the 10 MB of the default run).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
+import shutil
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -51,11 +61,40 @@ def _append(group: h5py.Group, name: str, row: np.ndarray, index: int) -> None:
     ds[index] = row
 
 
+def _fsync(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def atomic_h5(path: Path, mode: str) -> Iterator[h5py.File]:
+    """Open a copy of ``path`` (``mode`` "w": a new file) and atomically replace ``path`` with
+    it when the block ends without error; on error or kill ``path`` is left as it was."""
+    tmp = path.with_name(path.name + ".partial")
+    if mode == "a":
+        shutil.copyfile(path, tmp)
+    elif mode != "w":
+        raise ValueError(f"atomic_h5: mode must be 'a' or 'w', got {mode!r}")
+    try:
+        with h5py.File(tmp, mode) as f:
+            yield f
+            f.flush()
+        _fsync(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
 class ResultWriter:
     """Writes one run into an HDF5 file, one finished window at a time.
 
-    The file is opened for each window and closed afterwards, so an interrupted run leaves a
-    consistent file with every finished window.
+    Every write goes to a copy that atomically replaces the file (:func:`atomic_h5`), so an
+    interrupted run leaves a complete, readable file with every finished window.
     """
 
     def __init__(self, path: str | Path):
@@ -83,7 +122,7 @@ class ResultWriter:
                 f"result file '{self.path}' exists; use --overwrite or 'railmbs resume {self.path}'"
             )
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        with h5py.File(self.path, "w") as f:
+        with atomic_h5(self.path, "w") as f:
             meta = f.create_group("meta")
             meta.attrs["railmbs_version"] = __version__
             meta.attrs["created_utc"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
@@ -121,8 +160,8 @@ class ResultWriter:
         observers: Mapping[str, np.ndarray],
         diagnostics: Mapping[str, float],
     ) -> None:
-        """Append window ``index`` and mark it complete (flushed)."""
-        with h5py.File(self.path, "a") as f:
+        """Append window ``index`` and mark it complete (atomically)."""
+        with atomic_h5(self.path, "a") as f:
             w = f["windows"]
             if int(w.attrs["complete"]) != index:
                 raise InputError(
@@ -150,7 +189,15 @@ class ResultWriter:
                     n0 += 1
             ts.attrs["n_complete"] = n0
             w.attrs["complete"] = index + 1
-            f.flush()
+
+    def write_settled(self, state: np.ndarray, next_step_s: float) -> None:
+        """Store the state after the settle phase (so that resume need not settle again)."""
+        with atomic_h5(self.path, "a") as f:
+            if "settled" in f:
+                del f["settled"]
+            g = f.create_group("settled")
+            g.create_dataset("state", data=np.asarray(state, dtype=float))
+            g.create_dataset("next_step_s", data=float(next_step_s))
 
 
 class Result:
@@ -162,11 +209,40 @@ class Result:
             raise InputError(f"result file '{self.path}' does not exist")
         try:
             with h5py.File(self.path, "r") as f:
+                for group in ("meta", "windows", "timeseries", "slow"):
+                    if group not in f:
+                        raise InputError(
+                            f"result file '{self.path}' is not a complete railmbs result: "
+                            f"group '/{group}' is missing"
+                        )
                 self.meta = {k: f["meta"].attrs[k] for k in f["meta"].attrs}
+                for key in ("scenario", "model", "integrator"):
+                    if key not in self.meta:
+                        raise InputError(
+                            f"result file '{self.path}' is not a complete railmbs result: "
+                            f"attribute 'meta/{key}' is missing"
+                        )
+                    json.loads(self.meta[key])
+                if "complete" not in f["windows"].attrs:
+                    raise InputError(
+                        f"result file '{self.path}' is not a complete railmbs result: "
+                        "attribute 'windows/complete' is missing"
+                    )
                 self.n_windows = int(f["windows"].attrs["complete"])
                 self.state_names = json.loads(f["timeseries"].attrs["state_names"])
-        except (OSError, KeyError) as exc:
-            raise InputError(f"result file '{self.path}' is not a railmbs result: {exc}") from None
+                self.settled = (
+                    (np.array(f["settled/state"]), float(f["settled/next_step_s"][()]))
+                    if "settled" in f
+                    else None
+                )
+        except InputError:
+            raise
+        except (OSError, KeyError, ValueError, TypeError) as exc:
+            kind = "truncated or corrupted" if self.path.stat().st_size else "empty"
+            raise InputError(
+                f"result file '{self.path}' is not a readable railmbs result ({kind}: "
+                f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+            ) from None
 
     @property
     def scenario(self) -> dict[str, Any]:

@@ -124,6 +124,7 @@ def execute(
     )
     loop = SlowLoop(scenario, model, writer)
     x, h = loop.settle(model.x0.copy())
+    writer.write_settled(x, h)
     state = LoopState(0, x, h)
     state = loop.run(state, scenario.windows, Progress(scenario, 0, scenario.windows, quiet))
     if loop.stop_requested and state.window < scenario.windows:
@@ -151,15 +152,30 @@ def resume(path: Path, *, windows: int | None = None, quiet: bool = True) -> dic
             f"result file '{path}' was written by another model than scenario "
             f"'{scenario.name}' builds now (states or slow states differ)"
         )
+    changed = {
+        name: (old, registry().versions().get(name))
+        for name, old in json.loads(res.meta.get("plugins", "{}")).items()
+        if registry().versions().get(name) != old
+    }
+    if changed:
+        name, (old, new) = next(iter(changed.items()))
+        print(
+            f"warning: result file '{path}' was written with plugin '{name}' {old}, now {new}: "
+            "the resumed run may differ from an uninterrupted one",
+            file=sys.stderr,
+        )
     k = res.n_windows
-    if k == 0:
+    writer = ResultWriter(path)
+    if k == 0 and res.settled is not None:
+        x, h = np.array(res.settled[0]), float(res.settled[1])
+    elif k == 0:
         x, h = SlowLoop(scenario, model, None).settle(model.x0.copy())
+        writer.write_settled(x, h)
     else:
         x = np.array(res.window("state")[k - 1])
         h = float(res.window("next_step_s")[k - 1])
     for name in model.slow_offsets:
         model.slow_state(name)[:] = res.slow(name)[k]
-    writer = ResultWriter(path)
     loop = SlowLoop(scenario, model, writer)
     if k < scenario.windows:
         loop.run(
@@ -170,7 +186,9 @@ def resume(path: Path, *, windows: int | None = None, quiet: bool = True) -> dic
 
 def run_command(args: argparse.Namespace) -> int:
     name = args.scenario or default_scenario_name()
-    scenario = load(name)
+    from railmbs.core.scenario import parse_overrides
+
+    scenario = load(name, parse_overrides(getattr(args, "set", None)))
     if args.distance_km is not None:
         if not args.distance_km > 0:
             raise InputError(f"run: --distance-km must be > 0, got {args.distance_km}")

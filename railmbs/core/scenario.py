@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import inspect
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -98,6 +98,8 @@ class Scenario:
             "windows": self.windows,
             "integrator": self.integrator,
             "output_dt_s": self.output_dt_s,
+            "settle_s": self.settle_s,
+            "equilibrium": self.equilibrium,
         }
 
 
@@ -159,8 +161,26 @@ def apply_run_settings(scenario: Scenario, run: Mapping[str, Any], where: str) -
             scenario.integrator[key] = val
 
 
-def load(name_or_file: str) -> Scenario:
-    """A scenario from a registered name or a TOML file."""
+def parse_overrides(items: Sequence[str] | None, where: str = "run: --set") -> dict[str, Any]:
+    """``KEY=VALUE`` strings to a parameter mapping; VALUE is read as a TOML value
+    (``1e-4``, ``true``, ``"band"``), a bare word as a string."""
+    out: dict[str, Any] = {}
+    for item in items or ():
+        key, sep, raw = str(item).partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise InputError(f"{where}: expected KEY=VALUE, got {item!r}")
+        try:
+            value = tomllib.loads(f"v = {raw.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = raw.strip()
+        out[key] = value
+    return out
+
+
+def load(name_or_file: str, overrides: Mapping[str, Any] | None = None) -> Scenario:
+    """A scenario from a registered name or a TOML file; ``overrides`` replace parameters."""
+    overrides = dict(overrides or {})
     path = Path(name_or_file)
     if path.suffix.lower() == ".toml" or path.exists():
         if not path.exists():
@@ -179,20 +199,20 @@ def load(name_or_file: str) -> Scenario:
             raise InputError(
                 f"scenario file '{path}': missing key 'scenario' (a registered scenario name)"
             )
+        params = dict(data.get("parameters", {}))
+        params.update(overrides)
         try:
-            scen = build(
-                str(data["scenario"]), data.get("parameters", {}), where=f"scenario file '{path}'"
-            )
+            scen = build(str(data["scenario"]), params, where=f"scenario file '{path}'")
         except InputError as exc:  # name the file in errors raised by the factory too
             msg = str(exc)
             raise InputError(
                 msg if str(path) in msg else f"scenario file '{path}': {msg}"
             ) from None
         apply_run_settings(scen, data.get("run", {}), f"scenario file '{path}'")
-        scen.parameters = dict(data.get("parameters", {}))
+        scen.parameters = params
         scen.run_overrides = dict(data.get("run", {}))  # type: ignore[attr-defined]
         return scen
-    return build(name_or_file)
+    return build(name_or_file, overrides, where=f"scenario '{name_or_file}'")
 
 
 def rebuild(spec: Mapping[str, Any]) -> Scenario:
@@ -202,5 +222,8 @@ def rebuild(spec: Mapping[str, Any]) -> Scenario:
     scen.windows = int(spec["windows"])
     scen.integrator = dict(spec["integrator"])
     scen.output_dt_s = spec.get("output_dt_s")
-    scen.settle_s = float(spec.get("settle_s", 0.0))
+    if "settle_s" in spec:  # results written before settle_s was stored keep the factory's
+        scen.settle_s = float(spec["settle_s"])
+    if "equilibrium" in spec:
+        scen.equilibrium = spec["equilibrium"]
     return scen
