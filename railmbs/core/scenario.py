@@ -24,6 +24,7 @@ from typing import Any
 
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import SlowProcess
+from railmbs.core.textfile import read_text
 from railmbs.core.vehicle import Vehicle
 
 if sys.version_info >= (3, 11):
@@ -103,6 +104,38 @@ class Scenario:
         }
 
 
+def _check_parameter_types(
+    sig: inspect.Signature, params: Mapping[str, Any], name: str, where: str
+) -> None:
+    """Numbers for parameters annotated ``int``/``float``: finite, whole for ``int``."""
+    import math
+
+    for key, value in params.items():
+        p = sig.parameters.get(key)
+        if p is None:
+            continue
+        ann = (
+            p.annotation if isinstance(p.annotation, str) else getattr(p.annotation, "__name__", "")
+        )
+        kinds = {t.strip() for t in str(ann).split("|")}
+        if not kinds & {"int", "float"} or value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if "str" in kinds or "bool" in kinds:
+                continue
+            raise InputError(
+                f"{where}: parameter '{key}' of scenario '{name}' must be a number, got {value!r}"
+            )
+        if not math.isfinite(value):
+            raise InputError(
+                f"{where}: parameter '{key}' of scenario '{name}' must be finite, got {value!r}"
+            )
+        if kinds & {"int"} and not kinds & {"float"} and value != int(value):
+            raise InputError(
+                f"{where}: parameter '{key}' of scenario '{name}' must be an integer, got {value!r}"
+            )
+
+
 def build(
     name: str, parameters: Mapping[str, Any] | None = None, where: str = "scenario"
 ) -> Scenario:
@@ -120,6 +153,7 @@ def build(
                 raise InputError(
                     f"{where}: unknown parameter '{key}' of scenario '{name}'; valid: {', '.join(valid)}"
                 )
+    _check_parameter_types(sig, params, name, where)
     scenario = factory(**params)
     if not isinstance(scenario, Scenario):
         raise InputError(
@@ -138,8 +172,16 @@ def apply_run_settings(scenario: Scenario, run: Mapping[str, Any], where: str) -
             )
         typ = RUN_KEYS[key]
         try:
+            if typ in (int, float) and (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or value != value
+                or value in (float("inf"), float("-inf"))
+                or (typ is int and value != int(value))
+            ):
+                raise ValueError
             val = typ(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise InputError(
                 f"{where}: key 'run.{key}' must be {typ.__name__}, got {value!r}"
             ) from None
@@ -186,7 +228,7 @@ def load(name_or_file: str, overrides: Mapping[str, Any] | None = None) -> Scena
         if not path.exists():
             raise InputError(f"scenario file '{path}' does not exist")
         try:
-            data = tomllib.loads(path.read_text())
+            data = tomllib.loads(read_text(path, "scenario file"))
         except tomllib.TOMLDecodeError as exc:
             raise InputError(f"scenario file '{path}': {exc}") from None
         allowed = {"scenario", "parameters", "run"}

@@ -58,10 +58,75 @@ def _read_hb(path: Path, text: str) -> sp.csr_matrix:
     lines[2] = "RUA" + lines[2][3:]
     try:
         a = sio.hb_read(io.StringIO("".join(lines)))
-    except (ValueError, IndexError) as exc:
-        raise InputError(f"{path}: unreadable Harwell-Boeing data ({exc})") from None
+    except Exception as exc:  # scipy's Fortran-format parser raises many kinds (SyntaxError...)
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise InputError(f"{path}: unreadable Harwell-Boeing data ({first})") from None
     a = sp.csr_matrix(a)
     return _mirror(a) if kind == "RSA" else a
+
+
+def _read_matrix_market(path: Path, text: str) -> sp.csr_matrix:
+    """Matrix Market ``coordinate`` (real, integer or pattern; general or symmetric) or
+    ``array`` (real, general) data (NIST Matrix Market exchange format, Boisvert et al. 1996)."""
+    lines = text.splitlines()
+    head = lines[0].split() if lines else []
+    if len(head) != 5 or head[0] != "%%MatrixMarket" or head[1].lower() != "matrix":
+        raise InputError(f"{path}: line 1: not a Matrix Market matrix header: {lines[0][:60]!r}")
+    fmt, field_, sym = (h.lower() for h in head[2:])
+    if fmt not in ("coordinate", "array") or field_ not in ("real", "integer", "pattern", "double"):
+        raise InputError(f"{path}: line 1: Matrix Market {fmt} {field_} is not supported")
+    if sym not in ("general", "symmetric"):
+        raise InputError(f"{path}: line 1: Matrix Market symmetry {sym!r} is not supported")
+    body = [(ln, line.split()) for ln, line in enumerate(lines[1:], 2)]
+    body = [(ln, parts) for ln, parts in body if parts and not parts[0].startswith("%")]
+    if not body:
+        raise InputError(f"{path}: no size line")
+
+    def num(ln, tok, what, integer=False):
+        try:
+            v = float(tok)
+        except ValueError:
+            raise InputError(f"{path}: line {ln}: {what} is not a number: {tok!r}") from None
+        if not np.isfinite(v):
+            raise InputError(f"{path}: line {ln}: {what} must be finite, got {tok!r}")
+        if integer and (v != int(v) or not 1 <= v < 2**31):
+            raise InputError(f"{path}: line {ln}: {what} must be an integer >= 1, got {tok!r}")
+        return v
+
+    ln, size = body[0]
+    need = 3 if fmt == "coordinate" else 2
+    if len(size) != need:
+        raise InputError(f"{path}: line {ln}: size line needs {need} numbers, got {len(size)}")
+    nr, nc = (int(num(ln, t, "size", True)) for t in size[:2])
+    if fmt == "array":
+        vals = [num(ln_, t, "value") for ln_, parts in body[1:] for t in parts]
+        if len(vals) != nr * nc:
+            raise InputError(f"{path}: {len(vals)} values for a {nr} x {nc} array")
+        a = sp.csr_matrix(np.array(vals).reshape(nc, nr).T)
+    else:
+        nnz = int(num(ln, size[2], "entry count", True)) if size[2] != "0" else 0
+        ent = body[1:]
+        if len(ent) != nnz:
+            raise InputError(f"{path}: {len(ent)} entries, the size line says {nnz}")
+        width = 2 if field_ == "pattern" else 3
+        i = np.empty(nnz, int)
+        j = np.empty(nnz, int)
+        v = np.ones(nnz)
+        for e, (ln_, parts) in enumerate(ent):
+            if len(parts) != width:
+                raise InputError(f"{path}: line {ln_}: expected {width} numbers, got {len(parts)}")
+            i[e] = int(num(ln_, parts[0], "row", True)) - 1
+            j[e] = int(num(ln_, parts[1], "column", True)) - 1
+            if i[e] >= nr or j[e] >= nc:
+                raise InputError(
+                    f"{path}: line {ln_}: entry ({i[e] + 1}, {j[e] + 1}) outside {nr} x {nc}"
+                )
+            if width == 3:
+                v[e] = num(ln_, parts[2], "value")
+        a = sp.coo_matrix((v, (i, j)), shape=(nr, nc)).tocsr()
+    if sym == "symmetric":
+        a = _mirror(a)
+    return a
 
 
 def _read_triplets(path: Path, text: str) -> tuple[sp.csr_matrix, list | None]:
@@ -72,9 +137,16 @@ def _read_triplets(path: Path, text: str) -> tuple[sp.csr_matrix, list | None]:
             continue
         parts = [p for p in s.replace(",", " ").split() if p]
         try:
-            rows.append([float(p) for p in parts])
+            vals = [float(p) for p in parts]
         except ValueError:
             raise InputError(f"{path}: line {ln}: not numbers: {s[:60]!r}") from None
+        # every column but the value is an index (row/col or node/dof): whole and >= 1
+        for c, v in enumerate(vals[:-1]):
+            if not (np.isfinite(v) and v >= 1 and v == int(v) and v < 2**31):
+                raise InputError(
+                    f"{path}: line {ln}: column {c + 1} must be an index >= 1, got {parts[c]!r}"
+                )
+        rows.append(vals)
     if not rows:
         raise InputError(f"{path}: no matrix entries")
     width = {len(r) for r in rows}
@@ -106,11 +178,8 @@ def read_matrix(path: str | Path) -> tuple[sp.csr_matrix, list | None]:
         raise InputError(f"{p}: matrix file not found")
     text = p.read_text(errors="replace")
     if text.lstrip().startswith("%%MatrixMarket"):
-        try:
-            a = sp.csr_matrix(sio.mmread(p))
-        except (ValueError, IndexError) as exc:
-            raise InputError(f"{p}: unreadable Matrix Market data ({exc})") from None
-        keys = None
+        # own parser: scipy's compiled reader can crash the process on a damaged file
+        a, keys = _read_matrix_market(p, text), None
     else:
         head = text.splitlines()[2][:3].upper() if text.count("\n") >= 3 else ""
         if len(head) == 3 and head[0] in "RCPI" and head[1] in "SUHZR" and head[2] in "AE":
@@ -152,7 +221,11 @@ def read_node_table(path: str | Path) -> NodeTable:
     p = Path(path)
     if not p.is_file():
         raise InputError(f"{p}: node table not found")
-    with p.open(newline="") as fh:
+    import io
+
+    from railmbs.core.textfile import read_text
+
+    with io.StringIO(read_text(p, "node table"), newline="") as fh:
         reader = csv.DictReader(fh)
         cols = [c.strip() for c in (reader.fieldnames or [])]
         need = ("node", "x_m", "y_m", "z_m")

@@ -55,6 +55,7 @@ from typing import Any
 import numpy as np
 
 from railmbs.core.errors import InputError
+from railmbs.core.textfile import read_text
 from railmbs.plugins.bodies_flexible import web as _web
 
 if sys.version_info >= (3, 11):
@@ -362,10 +363,11 @@ def geometry_from_dict(data: dict, source: str = "<geometry>") -> RotorGeometry:
 def load_geometry(path: str | Path) -> RotorGeometry:
     """Read a rotor geometry TOML file; bad content raises :class:`InputError`."""
     p = Path(path)
+    if not p.exists():
+        raise InputError(f"{p}: geometry file not found")
+    text = read_text(p, "rotor geometry file")
     try:
-        data = tomllib.loads(p.read_text())
-    except FileNotFoundError:
-        raise InputError(f"{p}: geometry file not found") from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{p}: invalid TOML: {exc}") from None
     return geometry_from_dict(data, str(p))
