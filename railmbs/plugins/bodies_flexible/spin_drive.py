@@ -10,8 +10,16 @@ driven along ``theta(t)``::
 ``phi`` is the marker's rotation angle about the axis (from its rotation matrix, the error
 wrapped to (-pi, pi]), ``omega_axis`` its angular-velocity component. The tracking error is
 ``J theta'' / k``. Profiles: ``"constant"`` (``theta = theta0 + rate t``) and ``"kane"``
-(``theta' = Ws/Ts (t - Ts/(2 pi) sin(2 pi t/Ts))`` for ``t < Ts``, then ``Ws``).
-Auxiliary output 0: the drive torque [N m].
+(``theta' = Ws/Ts (t - Ts/(2 pi) sin(2 pi t/Ts))`` for ``t < Ts``, then ``Ws``) and
+``"rolling"``: a viscous governor (``k = 0``) holding the rate at
+
+    Omega = V0 / (r_ref + mean(dr)),
+
+``mean(dr)`` the mean of the named radius-deviation maps (slow states, the wheels' mean worn
+radius): the rotor-dynamics convention of a wheelset spinning at the rate of its nominal
+rolling radius (paper §6.1, Fig. 11 "over the rotational frequency"), with the reference radius
+following the uniform wear so that the steady creepage stays that of the fixed mismatch between
+loaded rolling radius and ``r_ref``. Auxiliary output 0: the drive torque [N m].
 """
 
 from __future__ import annotations
@@ -35,9 +43,30 @@ def kane_profile(t, ws, ts):
     return ws * (0.5 * ts + (t - ts)), ws
 
 
+#: Radius maps a ``"rolling"`` drive can average (the two wheels of a wheelset).
+MAX_MAPS = 2
+
+
+@njit(cache=True)
+def mean_of_maps(slow, ei_row):
+    """Mean of the slow-state maps at (offset, size) pairs ``ei_row[4:4+2*MAX_MAPS]`` [m]."""
+    tot = 0.0
+    cnt = 0
+    for q in range(MAX_MAPS):
+        off = ei_row[4 + 2 * q]
+        size = ei_row[5 + 2 * q]
+        if off < 0:
+            continue
+        for e in range(size):
+            tot += slow[off + e]
+        cnt += size
+    return tot / cnt if cnt > 0 else 0.0
+
+
 @njit(cache=True)
 def spin_drive_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slow, aux):
-    """ei row: marker, axis, profile (0 constant, 1 kane), aux; ef row: k, d, theta0, p1, p2."""
+    """ei row: marker, axis, profile (0 constant, 1 kane, 2 rolling), aux, then MAX_MAPS
+    (offset, size) pairs of radius maps; ef row: k, d, theta0, p1, p2 (rolling: V0, r_ref)."""
     for n in range(ei.shape[0]):
         m = ei[n, 0]
         k = ei[n, 1]
@@ -45,6 +74,9 @@ def spin_drive_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slow, 
         j = (k + 2) % 3
         if ei[n, 2] == 1:
             th, thd = kane_profile(t, ef[n, 3], ef[n, 4])
+        elif ei[n, 2] == 2:
+            thd = ef[n, 3] / (ef[n, 4] + mean_of_maps(slow, ei[n]))
+            th = 0.0  # k = 0 (validated): the angle does not enter
         else:
             th, thd = ef[n, 3] * t, ef[n, 3]
         th += ef[n, 2]
@@ -61,8 +93,10 @@ class SpinDriveType(ForceElementType):
     """Prescribed rotation about a track axis by a stiff torsional spring-damper.
 
     Parameters: ``axis`` (``"x"``, ``"y"``, ``"z"``), ``k_n_m_rad`` [N m/rad],
-    ``d_n_m_s_rad`` [N m s/rad], ``profile`` (``"constant"`` with ``rate_rad_s``, or
-    ``"kane"`` with ``final_rate_rad_s`` and ``spin_up_time_s``), ``theta0_rad``.
+    ``d_n_m_s_rad`` [N m s/rad], ``profile`` (``"constant"`` with ``rate_rad_s``,
+    ``"kane"`` with ``final_rate_rad_s`` and ``spin_up_time_s``, or ``"rolling"`` with
+    ``speed_m_s``, ``reference_radius_m`` and ``radius_maps``, a list of up to two slow-state
+    names; ``k_n_m_rad`` must be 0 there), ``theta0_rad``.
     """
 
     name = "spin_drive"
@@ -79,6 +113,10 @@ class SpinDriveType(ForceElementType):
             "final_rate_rad_s",
             "spin_up_time_s",
             "theta0_rad",
+            "speed_m_s",
+            "reference_radius_m",
+            "radius_maps",
+            "radius_map_sizes",
         }
         unknown = set(params) - allowed
         if unknown:
@@ -108,9 +146,46 @@ class SpinDriveType(ForceElementType):
                     f"'spin_up_time_s' > 0, got {ws!r}, {ts!r}"
                 )
             out["p"] = (ws, ts)
+        elif profile == "rolling":
+            v0 = float(params.get("speed_m_s", np.nan))
+            r_ref = float(params.get("reference_radius_m", np.nan))
+            if not (np.isfinite(v0) and v0 > 0 and np.isfinite(r_ref) and r_ref > 0):
+                raise InputError(
+                    f"{where}: profile 'rolling' needs finite 'speed_m_s' > 0 and "
+                    f"'reference_radius_m' > 0, got {params.get('speed_m_s')!r}, "
+                    f"{params.get('reference_radius_m')!r}"
+                )
+            if out["k_n_m_rad"] != 0.0:
+                raise InputError(
+                    f"{where}: profile 'rolling' is a viscous governor: field 'k_n_m_rad' must "
+                    f"be 0, got {out['k_n_m_rad']!r}"
+                )
+            maps = params.get("radius_maps", [])
+            if isinstance(maps, str) or not all(isinstance(x, str) for x in maps):
+                raise InputError(
+                    f"{where}: field 'radius_maps' must be a list of slow-state names, got {maps!r}"
+                )
+            if len(maps) > MAX_MAPS:
+                raise InputError(
+                    f"{where}: field 'radius_maps' takes at most {MAX_MAPS} maps, got {len(maps)}"
+                )
+            sizes = params.get("radius_map_sizes", [])
+            try:
+                sizes = [int(x) for x in sizes]
+            except (TypeError, ValueError):
+                sizes = []
+            if len(sizes) != len(maps) or any(x < 1 for x in sizes):
+                raise InputError(
+                    f"{where}: field 'radius_map_sizes' must give the size (>= 1) of each of the "
+                    f"{len(maps)} radius maps, got {params.get('radius_map_sizes')!r} "
+                    "(add_rolling_spin_drive fills it in)"
+                )
+            out["p"] = (v0, r_ref)
+            out["radius_maps"] = list(maps)
+            out["radius_map_sizes"] = sizes
         else:
             raise InputError(
-                f"{where}: field 'profile' must be 'constant' or 'kane', got {profile!r}"
+                f"{where}: field 'profile' must be 'constant', 'kane' or 'rolling', got {profile!r}"
             )
         return out
 
@@ -118,16 +193,76 @@ class SpinDriveType(ForceElementType):
         return 1
 
     def pack(self, params, markers, aux_offset, slow_offsets):
+        code = {"constant": 0, "kane": 1, "rolling": 2}[params["profile"]]
+        maps = []
+        for name in params.get("radius_maps", []):
+            if name not in slow_offsets:
+                raise InputError(
+                    f"spin_drive: field 'radius_maps' names unknown slow state '{name}'; "
+                    f"slow states: {', '.join(slow_offsets) or '(none)'}"
+                )
+            maps.append(int(slow_offsets[name]))
+        pairs = []
+        for q in range(MAX_MAPS):
+            if q < len(maps):
+                pairs += [maps[q], int(params["radius_map_sizes"][q])]
+            else:
+                pairs += [-1, 0]
         ints = np.array(
-            [
-                markers[0],
-                _AXES[params["axis"]],
-                1 if params["profile"] == "kane" else 0,
-                aux_offset,
-            ],
-            dtype=np.int64,
+            [markers[0], _AXES[params["axis"]], code, aux_offset, *pairs], dtype=np.int64
         )
         fl = np.array(
             [params["k_n_m_rad"], params["d_n_m_s_rad"], params["theta0_rad"], *params["p"]]
         )
         return ints, fl
+
+
+def add_rolling_spin_drive(
+    vehicle,
+    marker,
+    *,
+    reference_radius_m: float,
+    radius_maps: list[str] = (),
+    damping_n_m_s_rad: float = 2.0e6,
+    axis: str = "y",
+    name: str = "spin_governor",
+):
+    """Viscous spin governor at ``V0 / (r_ref + mean(dr))`` about ``axis`` of ``marker``.
+
+    Parameters
+    ----------
+    vehicle : railmbs.Vehicle
+        Supplies V0 [m/s] and the sizes of the named radius maps.
+    marker : Marker
+        Marker on the spinning body (its axle axis along ``axis`` of the track frame).
+    reference_radius_m : float
+        Reference rolling radius r_ref [m] at zero mean wear.
+    radius_maps : list of str
+        Radius-deviation maps (slow states, [m]) whose mean is added to ``r_ref``; empty: the
+        rate stays ``V0 / r_ref``.
+    damping_n_m_s_rad : float
+        Governor damping d [N m s/rad]; much larger than the creep damping of the contacts
+        (about ``2 f11 r0^2 / V0``) holds the rigid spin at the rate, while the elastic torsion
+        stays free.
+    """
+    sizes = []
+    for m in radius_maps:
+        if m not in vehicle.slow_states:
+            raise InputError(
+                f"spin_drive '{name}': field 'radius_maps' names unknown slow state '{m}'; "
+                "declare the radius maps first"
+            )
+        sizes.append(int(vehicle.slow_states[m].size))
+    return vehicle.connect(
+        "spin_drive",
+        marker,
+        name=name,
+        axis=axis,
+        k_n_m_rad=0.0,
+        d_n_m_s_rad=float(damping_n_m_s_rad),
+        profile="rolling",
+        speed_m_s=float(vehicle.speed_m_s),
+        reference_radius_m=float(reference_radius_m),
+        radius_maps=list(radius_maps),
+        radius_map_sizes=sizes,
+    )

@@ -31,9 +31,11 @@ SECONDARY_DAMPING_N_S_M = (32e3, 20e3)
 SIDE = {"wheel_left": "left", "wheel_right": "right"}
 
 
-@functools.lru_cache(maxsize=4)
-def wheelset_sid(model: str = "ice1-ba14"):
-    """SID of the calibrated wheelset with the paper's 7 modes (cached per process)."""
+@functools.lru_cache(maxsize=8)
+def wheelset_sid(model: str = "ice1-ba14", damping_ratio: float = MODAL_DAMPING_RATIO):
+    """SID of the calibrated wheelset with the paper's 7 modes (cached per process).
+
+    ``damping_ratio``: modal damping ratio of the elastic modes [-] (beam-level model only)."""
     from railmbs.plugins.bodies_flexible.beam import build_fe_model
     from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
     from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
@@ -54,7 +56,7 @@ def wheelset_sid(model: str = "ice1-ba14"):
         # 1 % modal damping: an assumption within the 0.5-2 % measured on solid railway
         # wheelsets (e.g. Claus & Schiehlen 1998, VSD 29 suppl.); the paper gives none
         return rotor_to_sid(
-            fe, selection="paper", markers=markers, damping_ratio=MODAL_DAMPING_RATIO
+            fe, selection="paper", markers=markers, damping_ratio=float(damping_ratio)
         )
     if model == "ice1-ba14-solid":
         try:
@@ -88,6 +90,17 @@ def build_vehicle(
     mu: float = P.FRICTION_COEFFICIENT,
     track: bool = True,
     wear: bool = True,
+    spin: str = "free",
+    spin_reference_radius_offset_m: float = 0.0,
+    spin_reference_follows_wear: bool = True,
+    spin_governor_damping_n_m_s_rad: float = 2.0e6,
+    brake_torque_n_m: float = 0.0,
+    yaw_misalignment_rad: float = 0.0,
+    lateral_offset_m: float = 0.0,
+    modal_damping_ratio: float = MODAL_DAMPING_RATIO,
+    wear_width_mode: str = "contact",
+    wear_band_width_m: float = 0.02,
+    wear_law_parameters: dict | None = None,
 ):
     """The ICE 1 wheelset model; returns ``(vehicle, processes)``.
 
@@ -105,8 +118,38 @@ def build_vehicle(
         Registered wear law (paper: ``"krause-poll"``).
     c_w, n_bar, n_phi
         Wear scaling factor, revolutions per feedback, wheel segments (paper §5.2).
+
+    Mechanisms of steady creepage (docs/studies.md, "What drives the wear"; all off by default,
+    the free-rolling wheelset):
+
+    spin : str
+        ``"free"`` (the spin is a free coordinate) or ``"prescribed"``: a viscous governor holds
+        the rigid spin at ``V0 / r_ref`` (:func:`~railmbs.plugins.bodies_flexible.spin_drive.
+        add_rolling_spin_drive`), the rotor-dynamics convention of Fig. 11.
+    spin_reference_radius_offset_m : float
+        ``r_ref - r0`` [m] at zero wear; the steady creepage is about ``(r_roll - r_ref)/r_ref``
+        with ``r_roll`` the loaded rolling radius.
+    spin_reference_follows_wear : bool
+        ``r_ref`` follows the mean worn radius of the two wheels (otherwise the uniform wear
+        itself enlarges the mismatch and wear runs away).
+    spin_governor_damping_n_m_s_rad : float
+        Governor damping [N m s/rad] (default 2e6, about 30x the creep damping of the contacts).
+    brake_torque_n_m : float
+        Steady braking torque on the axle [N m] (total of the four brake discs; > 0 brakes).
+    yaw_misalignment_rad : float
+        Yaw angle [rad] of the wheelset's seat in the bogie (axle boxes at ``x = -psi y``).
+    lateral_offset_m : float
+        Lateral position [m] of the bogie share relative to the track centre line.
+    modal_damping_ratio : float
+        Modal damping ratio of the elastic wheelset modes [-] (default 0.01).
+    wear_width_mode, wear_band_width_m
+        Radius loss spread over the contact width b_i (``"contact"``, eq. 17) or over a band of
+        ``wear_band_width_m`` [m] (``"band"``).
+    wear_law_parameters : dict, optional
+        Parameters of the wear law (e.g. ``{"threshold_w_m2": 4e-6}``, the printed reading).
     """
     from railmbs.plugins.bodies_flexible.flexible_body import add_flexible_body, add_node_marker
+    from railmbs.plugins.bodies_flexible.spin_drive import add_rolling_spin_drive
     from railmbs.plugins.bodies_flexible.unbalance import add_unbalances
     from railmbs.plugins.contact_kalker.element import MAX_POINTS, add_wheel_rail_contact
     from railmbs.plugins.contact_kalker.radius_map import add_radius_map, radius_map_name
@@ -116,7 +159,46 @@ def build_vehicle(
         raise InputError(f"ICE 1 study: field 'speed_m_s' must be > 0, got {speed_m_s!r}")
     g = P.G_M_S2
     r0 = P.WHEEL_RADIUS_M
-    sid = wheelset_sid(wheelset_model)
+    if spin not in ("free", "prescribed"):
+        raise InputError(f"ICE 1 study: field 'spin' must be 'free' or 'prescribed', got {spin!r}")
+    for key, val in (
+        ("spin_reference_radius_offset_m", spin_reference_radius_offset_m),
+        ("spin_governor_damping_n_m_s_rad", spin_governor_damping_n_m_s_rad),
+        ("brake_torque_n_m", brake_torque_n_m),
+        ("yaw_misalignment_rad", yaw_misalignment_rad),
+        ("lateral_offset_m", lateral_offset_m),
+        ("modal_damping_ratio", modal_damping_ratio),
+        ("wear_band_width_m", wear_band_width_m),
+    ):
+        if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
+            raise InputError(f"ICE 1 study: field '{key}' must be a finite number, got {val!r}")
+    if abs(spin_reference_radius_offset_m) > 0.05 * P.WHEEL_RADIUS_M:
+        raise InputError(
+            "ICE 1 study: field 'spin_reference_radius_offset_m' must be within 5 % of the "
+            f"nominal radius, got {spin_reference_radius_offset_m!r}"
+        )
+    if abs(yaw_misalignment_rad) > 0.02:
+        raise InputError(
+            f"ICE 1 study: field 'yaw_misalignment_rad' must be within +-0.02 rad, got "
+            f"{yaw_misalignment_rad!r}"
+        )
+    if abs(lateral_offset_m) > 0.01:
+        raise InputError(
+            f"ICE 1 study: field 'lateral_offset_m' must be within +-0.01 m, got {lateral_offset_m!r}"
+        )
+    if not 0.0 <= modal_damping_ratio < 1.0:
+        raise InputError(
+            f"ICE 1 study: field 'modal_damping_ratio' must be in [0, 1), got {modal_damping_ratio!r}"
+        )
+    if spin_governor_damping_n_m_s_rad <= 0 or wear_band_width_m <= 0:
+        raise InputError(
+            "ICE 1 study: fields 'spin_governor_damping_n_m_s_rad' and 'wear_band_width_m' must "
+            f"be > 0, got {spin_governor_damping_n_m_s_rad!r}, {wear_band_width_m!r}"
+        )
+    if wheelset_model == "ice1-ba14":
+        sid = wheelset_sid(wheelset_model, float(modal_damping_ratio))
+    else:
+        sid = wheelset_sid(wheelset_model)
     v = railmbs.Vehicle(speed_m_s=speed_m_s, gravity_m_s2=g, name="ice1-wheelset")
     # ---------------------------------------------------------------- static loads
     ws = add_flexible_body(
@@ -164,13 +246,17 @@ def build_vehicle(
         "bogie",
         mass_kg=bogie_mass,
         inertia_kg_m2=[0.5 * i for i in P.BOGIE_FRAME_INERTIA_KG_M2],
-        position_m=[0.0, 0.0, bogie_z],
+        position_m=[0.0, float(lateral_offset_m), bogie_z],
         locked=["x", "y", "rz", "ry"],
     )
     kx, ky, kz = P.PRIMARY_STIFFNESS_N_M
     dx, dy, dz = P.PRIMARY_DAMPING_N_S_M
     for side in ("left", "right"):
-        m = bogie.add_marker(f"primary_{side}", [0.0, y_box[side], h_box - 0.25])
+        # a yaw misalignment psi of the wheelset's seat: axle box at x = -psi y (small angle)
+        m = bogie.add_marker(
+            f"primary_{side}",
+            [-float(yaw_misalignment_rad) * y_box[side], y_box[side], h_box - 0.25],
+        )
         v.connect(
             "spring_damper",
             m,
@@ -231,6 +317,28 @@ def build_vehicle(
             young_pa=P.STEEL_E_PA,
             poisson=P.STEEL_NU,
         )
+    # ---------------------------------------------------------------- spin and brake torque
+    if spin == "prescribed":
+        add_rolling_spin_drive(
+            v,
+            ws.marker("origin"),
+            reference_radius_m=r0 + float(spin_reference_radius_offset_m),
+            radius_maps=[radius_map_name(w) for w in WHEELS] if spin_reference_follows_wear else [],
+            damping_n_m_s_rad=float(spin_governor_damping_n_m_s_rad),
+            axis="y",
+        )
+    if brake_torque_n_m != 0.0:
+        # a moment about the axle (track y) against the rolling direction: k = 0, d = 0, moment
+        # preload between the moving frame and the wheelset centre
+        v.connect(
+            "spring_damper",
+            v.track.add_marker("brake_reaction", [0.0, 0.0, r0]),
+            ws.marker("origin"),
+            name="brake_torque",
+            k=[0, 0, 0, 0, 0, 0],
+            d=[0, 0, 0, 0, 0, 0],
+            preload=[0, 0, 0, 0, float(brake_torque_n_m), 0],
+        )
     # ---------------------------------------------------------------- unbalances and wear
     if unbalance:
         add_unbalances(v, ws, unbalance)
@@ -242,7 +350,10 @@ def build_vehicle(
                 contacts[w],
                 w,
                 wear_law,
+                law_parameters=wear_law_parameters or None,
                 n_phi=n_phi,
+                width_mode=wear_width_mode,
+                band_width_m=float(wear_band_width_m),
                 radius_m=r0,
                 c_w=c_w,
                 revolutions_per_update=n_bar,

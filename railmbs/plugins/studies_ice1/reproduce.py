@@ -70,6 +70,13 @@ WEAR_SCENARIOS = (
     "ice1-dynamic-unbalance",
 )
 
+#: The model sets that ``reproduce paper`` runs: the physical default (free rolling) and the
+#: calibrated set ``calibration = "paper"`` (scenario files ``ice1-paper-*``; docs/studies.md).
+SETS = {
+    "free": {s: s for s in WEAR_SCENARIOS},
+    "paper": {s: s.replace("ice1-", "ice1-paper-", 1) for s in WEAR_SCENARIOS},
+}
+
 
 @dataclass(frozen=True)
 class Task:
@@ -80,6 +87,7 @@ class Task:
     out_dir: str
     distance_km: float | None = None
     extra: tuple[str, ...] = field(default_factory=tuple)
+    scenario: str | None = None  #: scenario to run (default: ``name``)
 
 
 def _railmbs(args: Sequence[str], timeout_s: float | None = None) -> dict[str, Any]:
@@ -121,7 +129,7 @@ def run_task(task: Task) -> dict[str, Any]:
         result = out / f"{task.name}.h5"
         args = [
             "run",
-            task.name,
+            task.scenario or task.name,
             "-o",
             str(result),
             "--overwrite",
@@ -142,13 +150,18 @@ def run_task(task: Task) -> dict[str, Any]:
 
 
 def tasks_for(
-    out_dir: str | Path, distance_km: float | None = None, scenarios: Sequence[str] = WEAR_SCENARIOS
+    out_dir: str | Path,
+    distance_km: float | None = None,
+    scenarios: Sequence[str] = WEAR_SCENARIOS,
+    sets: Sequence[str] = ("free", "paper"),
 ) -> list[Task]:
-    """The paper's tasks: Fig. 11 and the six wear scenarios."""
+    """The paper's tasks: Fig. 11 and the six wear scenarios of each model set in ``sets``."""
     out = str(out_dir)
-    return [Task("campbell", "campbell", out)] + [
-        Task("wear", s, out, distance_km) for s in scenarios
-    ]
+    for name in sets:
+        if name not in SETS:
+            raise InputError(f"reproduce: unknown set '{name}'; valid: {', '.join(SETS)}")
+    wear = [Task("wear", SETS[k][s], out, distance_km) for k in sets for s in scenarios]
+    return [Task("campbell", "campbell", out)] + wear
 
 
 def run_all(
@@ -196,7 +209,14 @@ def _wear_row(name: str, data: dict[str, Any]) -> dict[str, Any]:
     hist = w["history"]
     amps = np.asarray(hist["order_amplitudes_mm"])
     dist = np.asarray(hist["equivalent_distance_km"])
+    base = next((b for b in WEAR_SCENARIOS if SETS["paper"][b] == name), name)
+    n0 = {"ice1-oor1": 1, "ice1-oor2": 2, "ice1-oor3": 3, "ice1-oor5": 5}.get(base)
+    growth = None
+    if n0 and amps.size and dist[-1] > 0 and amps.shape[1] >= n0 and amps[0, n0 - 1] > 0:
+        # exponential growth rate of the initial order over the run [1/10^4 km]
+        growth = float(np.log(amps[-1, n0 - 1] / amps[0, n0 - 1]) / dist[-1] * 1e4)
     return {
+        "initial_order_growth_per_1e4km": growth,
         "radius_loss_mm": w["mean_radius_loss_mm"],
         "peak_to_peak_mm": w["peak_to_peak_mm"],
         "dominant_order_end": w["dominant_order"],
@@ -238,38 +258,49 @@ def write_report(results: dict[str, dict[str, Any]], out_dir: str | Path) -> Pat
     lines += [
         "## Figs. 12-17: wear development",
         "",
-        "| scenario | eq. distance [km] | radius loss [mm] (paper) | final amplitude [mm] (paper) | "
-        "dominant order at end (paper) | order-1 growth [mm/1000 km] |",
-        "|---|---|---|---|---|---|",
+        "Right wheel. Two model sets: **free** (the freely rolling wheelset, the physical "
+        "default) and **paper** (calibrated: prescribed spin, one parameter fitted on the mean "
+        "radius loss of Fig. 13 only; all other numbers are predictions).",
+        "",
+        "| scenario | set | eq. distance [km] | radius loss [mm] (paper) | final amplitude [mm] "
+        "(paper) | dominant order at end (paper) | growth of the initial order [1/10^4 km] | "
+        "order-1 growth [mm/1000 km] |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    growth = {}
-    for name in WEAR_SCENARIOS:
-        data = results.get(name)
-        paper = PAPER[name]
-        if not data or "error" in data:
+    growth: dict[str, dict[str, Any]] = {}
+    for base in WEAR_SCENARIOS:
+        paper = PAPER[base]
+        for set_name, names in SETS.items():
+            name = names[base]
+            data = results.get(name)
+            if data is None:
+                continue
+            if "error" in data:
+                lines.append(f"| {base} | {set_name} | failed: {data['error'][:200]} | | | | | |")
+                continue
+            row = _wear_row(name, data)
+            growth.setdefault(set_name, {})[base] = row["order1_growth_mm_per_1000km"]
             lines.append(
-                f"| {name} | failed: {data.get('error', 'not run') if data else 'not run'} | | | | |"
+                f"| {base} | {set_name} | {row['equivalent_distance_km']:.0f} | "
+                f"{_fmt(row['radius_loss_mm'])} ({_fmt(paper.get('radius_loss_mm'), 1)}) | "
+                f"{_fmt(row['final_amplitude_mm'])} ({_fmt(paper.get('final_amplitude_mm'), 1)}) | "
+                f"{row['dominant_order_end']} ({paper.get('dominant_order_end')}) | "
+                f"{_fmt(row['initial_order_growth_per_1e4km'], 3)} | "
+                f"{_fmt(row['order1_growth_mm_per_1000km'], 5)} |"
             )
-            continue
-        row = _wear_row(name, data)
-        growth[name] = row["order1_growth_mm_per_1000km"]
-        lines.append(
-            f"| {name} | {row['equivalent_distance_km']:.0f} | {_fmt(row['radius_loss_mm'])} "
-            f"({_fmt(paper.get('radius_loss_mm'), 1)}) | {_fmt(row['final_amplitude_mm'])} "
-            f"({_fmt(paper.get('final_amplitude_mm'), 1)}) | {row['dominant_order_end']} "
-            f"({paper.get('dominant_order_end')}) | {_fmt(row['order1_growth_mm_per_1000km'], 5)} |"
-        )
     lines.append("")
     for name in WEAR_SCENARIOS:
         lines.append(f"- {name}: paper: {PAPER[name]['statement']}")
-    s, d = growth.get("ice1-static-unbalance"), growth.get("ice1-dynamic-unbalance")
-    if s and d and s > 0:
-        lines += [
-            "",
-            f"Dynamic vs static unbalance, order-1 growth ratio: {d / s:.2f} (paper: about 3).",
-        ]
+    for set_name, g in growth.items():
+        s_, d_ = g.get("ice1-static-unbalance"), g.get("ice1-dynamic-unbalance")
+        if s_ and d_ and s_ > 0:
+            lines += [
+                "",
+                f"Set {set_name}: dynamic vs static unbalance, order-1 growth ratio: "
+                f"{d_ / s_:.2f} (paper: about 3).",
+            ]
     lines += ["", "## Figures", ""]
-    for name in WEAR_SCENARIOS:
+    for name in [n for names in SETS.values() for n in names.values()]:
         data = results.get(name)
         if data and "error" not in data:
             for p in data["report"].get("plots", []):
@@ -286,7 +317,12 @@ def write_report(results: dict[str, dict[str, Any]], out_dir: str | Path) -> Pat
 
 
 def configure(parser) -> None:
-    parser.add_argument("what", choices=["paper"], help="what to reproduce (the paper's §6)")
+    parser.add_argument(
+        "what",
+        choices=["paper", "sensitivity"],
+        help="paper: Fig. 11 and the wear studies of both model sets; sensitivity: the "
+        "mechanisms of steady creepage over their ranges (docs/studies.md)",
+    )
     parser.add_argument("-o", "--output", default="reproduce", help="output directory")
     parser.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
     parser.add_argument(
@@ -298,14 +334,25 @@ def configure(parser) -> None:
     parser.add_argument(
         "--only", default=None, help="comma-separated subset of tasks (campbell, ice1-oor1, ...)"
     )
+    parser.add_argument(
+        "--sets",
+        default="free,paper",
+        help="model sets to run: free (free rolling, default model), paper (calibrated); "
+        "default both",
+    )
 
 
 def run(args) -> int:
+    if args.what == "sensitivity":
+        from railmbs.plugins.studies_ice1.sensitivity import run_sensitivity
+
+        return run_sensitivity(args)
     if args.jobs < 1:
         raise InputError(f"reproduce: --jobs must be >= 1, got {args.jobs}")
     if args.distance_km is not None and not args.distance_km > 0:
         raise InputError(f"reproduce: --distance-km must be > 0, got {args.distance_km}")
-    tasks = tasks_for(Path(args.output).resolve(), args.distance_km)
+    sets = [x.strip() for x in str(getattr(args, "sets", "free,paper")).split(",") if x.strip()]
+    tasks = tasks_for(Path(args.output).resolve(), args.distance_km, sets=sets)
     if args.only:
         keep = {s.strip() for s in args.only.split(",")}
         unknown = keep - {t.name for t in tasks}

@@ -16,6 +16,7 @@ import numpy as np
 
 from railmbs.core.errors import InputError
 from railmbs.core.scenario import Scenario
+from railmbs.core.textfile import read_text
 from railmbs.plugins.studies_ice1 import parameters as P
 
 if sys.version_info >= (3, 11):
@@ -46,9 +47,27 @@ def ice1(
     tangential: str = "fastsim",
     friction_coefficient: float = P.FRICTION_COEFFICIENT,
     track: bool = True,
+    spin: str | None = None,
+    spin_reference_radius_offset_m: float | None = None,
+    spin_reference_follows_wear: bool | None = None,
+    spin_governor_damping_n_m_s_rad: float | None = None,
+    brake_torque_n_m: float | None = None,
+    yaw_misalignment_rad: float | None = None,
+    lateral_offset_m: float | None = None,
+    modal_damping_ratio: float | None = None,
+    wear_width_mode: str | None = None,
+    wear_band_width_m: float | None = None,
+    wear_threshold_w_m2: float | None = None,
+    calibration: str = "none",
     name: str = "ice1",
 ) -> Scenario:
-    """The ICE 1 wheelset wear study (paper §6); every value SI or with its unit in the name."""
+    """The ICE 1 wheelset wear study (paper §6); every value SI or with its unit in the name.
+
+    The mechanism keys (``spin`` ... ``wear_threshold_w_m2``) are documented in
+    :func:`railmbs.plugins.studies_ice1.model.build_vehicle`; ``wear_threshold_w_m2`` sets the
+    Krause-Poll mild/severe switch [W/m^2]. ``calibration = "paper"`` applies the calibrated set
+    of :data:`CALIBRATIONS` (keys given explicitly still win; docs/studies.md).
+    """
     from railmbs.plugins.studies_ice1.model import build_vehicle, window_s
 
     where = f"scenario '{name}'"
@@ -72,6 +91,35 @@ def ice1(
             f"{where}: parameter 'unbalance' must be 'none', 'db-limit-static' or "
             f"'db-limit-dynamic', got {unbalance!r}"
         )
+    if calibration not in CALIBRATIONS:
+        raise InputError(
+            f"{where}: parameter 'calibration' must be one of {sorted(CALIBRATIONS)}, "
+            f"got {calibration!r}"
+        )
+    explicit = {
+        "spin": spin,
+        "spin_reference_radius_offset_m": spin_reference_radius_offset_m,
+        "spin_reference_follows_wear": spin_reference_follows_wear,
+        "spin_governor_damping_n_m_s_rad": spin_governor_damping_n_m_s_rad,
+        "brake_torque_n_m": brake_torque_n_m,
+        "yaw_misalignment_rad": yaw_misalignment_rad,
+        "lateral_offset_m": lateral_offset_m,
+        "modal_damping_ratio": modal_damping_ratio,
+        "wear_width_mode": wear_width_mode,
+        "wear_band_width_m": wear_band_width_m,
+    }
+    # defaults (free rolling) < calibrated set < keys given explicitly
+    mech = dict(_MECHANISM_DEFAULTS)
+    mech.update(CALIBRATIONS[calibration])
+    mech.update({k: v for k, v in explicit.items() if v is not None})
+    mech["spin_reference_follows_wear"] = bool(mech["spin_reference_follows_wear"])
+    law_params = {}
+    if wear_threshold_w_m2 is not None:
+        if not (isinstance(wear_threshold_w_m2, (int, float)) and wear_threshold_w_m2 > 0):
+            raise InputError(
+                f"{where}: parameter 'wear_threshold_w_m2' must be > 0, got {wear_threshold_w_m2!r}"
+            )
+        law_params["threshold_w_m2"] = float(wear_threshold_w_m2)
     speed = speed_km_h / 3.6
     vehicle, processes = build_vehicle(
         speed,
@@ -87,6 +135,8 @@ def ice1(
         tangential=tangential,
         mu=friction_coefficient,
         track=track,
+        wear_law_parameters=law_params,
+        **mech,
     )
     w = window_s(speed, n_bar_revolutions, dt_s)
     sim_distance = equivalent_distance_km * 1000.0 / c_w
@@ -121,8 +171,36 @@ def ice1(
     )
 
 
+#: Defaults of the mechanism keys (the free-rolling model).
+_MECHANISM_DEFAULTS = {
+    "spin": "free",
+    "spin_reference_radius_offset_m": 0.0,
+    "spin_reference_follows_wear": True,
+    "spin_governor_damping_n_m_s_rad": 2.0e6,
+    "brake_torque_n_m": 0.0,
+    "yaw_misalignment_rad": 0.0,
+    "lateral_offset_m": 0.0,
+    "modal_damping_ratio": 0.01,
+    "wear_width_mode": "contact",
+    "wear_band_width_m": 0.02,
+}
+
+#: Calibrated sets of mechanism keys. ``"paper"``: prescribed spin (rotor-dynamics
+#: convention, paper §6.1) with the reference radius following the mean wear; its one
+#: parameter, the reference-radius offset, fitted on one number only: the mean radius loss of
+#: Fig. 13 (order 2, 0.4 mm after 73 600 km); everything else is a prediction (docs/studies.md).
+#: The one parameter fitted in the calibrated set ``"paper"``.
+CALIBRATED_PARAMETER = "spin_reference_radius_offset_m"
+CALIBRATIONS: dict[str, dict[str, Any]] = {
+    "none": {},
+    # fitted on Fig. 13's mean radius loss (0.4 mm): -0.100 mm gives 0.374 mm, -0.095 mm
+    # gives 0.525 mm (right wheel, 73 600 km); the round value is kept (docs/studies.md)
+    "paper": {"spin": "prescribed", "spin_reference_radius_offset_m": -1.0e-4},
+}
+
+
 def _file_parameters(path: Path) -> dict[str, Any]:
-    data = tomllib.loads(path.read_text())
+    data = tomllib.loads(read_text(path, "scenario file"))
     if data.get("scenario") != "ice1":
         raise InputError(f"scenario file '{path}': key 'scenario' must be 'ice1'")
     return dict(data.get("parameters", {}))
