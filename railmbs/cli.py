@@ -123,6 +123,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``railmbs`` console script."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
+    if not debug:
+        import warnings
+
+        # warnings as one line each, naming what they are about (no source excerpt)
+        warnings.formatwarning = lambda msg, cat, *a, **k: f"railmbs: warning: {msg}\n"
     try:
         parser = build_parser()
         args = parser.parse_args(argv)

@@ -34,6 +34,11 @@ import numpy as np
 from railmbs.core.errors import InputError, require_finite
 from railmbs.core.interfaces import Profile
 
+
+class RailTiltWarning(UserWarning):
+    """A rail profile drawn in the inclined position is inclined again by the pair."""
+
+
 INCLINATION_1_40 = math.atan(1.0 / 40.0)  #: rail inclination 1:40 (e.g. DB, Manchester bench.)
 INCLINATION_1_20 = math.atan(1.0 / 20.0)  #: rail inclination 1:20 (e.g. SNCF, RENFE)
 GAUGE_STANDARD_M = 1.435  #: standard gauge, measured 14 mm below the rail top (EN 13848-1)
@@ -132,6 +137,29 @@ class WheelRailPair:
                 f"{where}: field 'flange_back_m' = {self.flange_back_m!r} with flange thickness "
                 f"{self._flange_thickness():.4f} m does not fit gauge {self.gauge_m!r} m "
                 f"(clearance {clearance * 1e3:.2f} mm)"
+            )
+        self._check_rail_tilt()
+
+    def _check_rail_tilt(self) -> None:
+        """Warn when the rail profile is already drawn inclined and an inclination is applied."""
+        if self.inclination_rad <= 0.0 or not hasattr(self.rail, "sample"):
+            return
+        import warnings
+
+        from railmbs.plugins.profiles.tilt import head_tilt_rad
+
+        try:
+            tilt = head_tilt_rad(self.rail)
+        except Exception:  # a profile without a recognisable head: nothing to compare
+            return
+        if tilt > 0.5 * self.inclination_rad:
+            src = getattr(self.rail, "source", "") or getattr(self.rail, "name", "rail")
+            warnings.warn(
+                f"rail profile '{src}': its head axis is already tilted by {tilt:.4f} rad "
+                f"(1:{1 / tilt:.0f}); with inclination_rad = {self.inclination_rad:.4f} the cant "
+                "is applied twice (use inclination 0 for a profile drawn inclined)",
+                RailTiltWarning,
+                stacklevel=3,
             )
 
     # -- derived quantities -------------------------------------------------------------------
