@@ -10,7 +10,8 @@ function's stack frame (LLVM ``alloca`` in its entry block) and returns a pointe
 
 ``n`` must be a compile-time integer literal. The memory lives as long as the function whose
 frame holds it: never return such an array or store it beyond the call. Its contents start
-undefined, like ``np.empty``. There is one reservation per call site: inside a loop every
+zeroed once per call (in the entry block), so that a read before a write cannot make a result
+depend on the process. There is one reservation per call site: inside a loop every
 iteration gets the same memory, so an array kept from an earlier iteration is overwritten by
 the next (declare work arrays once, before the loop, as the kernels do).
 """
@@ -32,6 +33,10 @@ def _codegen(dtype, size):
         with builder.goto_block(entry):
             builder.position_at_start(entry)
             ptr = builder.alloca(ir.ArrayType(elem, size))
+            # zero-initialised: a kernel that reads an entry before writing it (a rarely taken
+            # branch) then reads 0, the same in every process, instead of stack garbage that
+            # depends on what ran before (results must not depend on the process)
+            builder.store(ir.Constant(ir.ArrayType(elem, size), None), ptr)
         return builder.bitcast(ptr, elem.as_pointer())
 
     return codegen
