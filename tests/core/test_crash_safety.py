@@ -19,20 +19,12 @@ import time
 
 import numpy as np
 import pytest
+from result_helpers import demo_scenario
 
 from railmbs.core.errors import InputError
 from railmbs.core.results import Result
 
-SCENARIO = """
-scenario = "demo-wheel-wear"
-[parameters]
-n_segments = 90
-revolutions_per_window = 5
-c_w = 20000.0
-[run]
-windows = 8
-settle_s = 0.2
-"""
+SCENARIO = demo_scenario(windows=8, settle_s=0.2)
 ENV = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE"}
 
 

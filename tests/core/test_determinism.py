@@ -7,20 +7,9 @@ import os
 import subprocess
 import sys
 
-import numpy as np
+from result_helpers import assert_same_result, demo_scenario
 
-from railmbs.core.results import Result
-
-SCENARIO = """
-scenario = "demo-wheel-wear"
-[parameters]
-n_segments = 90
-revolutions_per_window = 5
-c_w = 20000.0
-[run]
-windows = 3
-settle_s = 0.05
-"""
+SCENARIO = demo_scenario(windows=3, settle_s=0.05)
 
 
 def _run(tmp_path, out, env):
@@ -47,11 +36,4 @@ def test_cold_and_warm_kernel_cache_give_the_same_bits(tmp_path):
     _run(tmp_path, cold, env)  # empty caches: everything compiled in this process
     assert any((tmp_path / "numba-cache").rglob("*.nbi"))
     _run(tmp_path, warm, env)  # a second process, kernels loaded from the cache
-    a, b = Result(cold), Result(warm)
-    assert a.n_windows == b.n_windows == 3
-    for name in a.slow_names():
-        assert np.array_equal(a.slow(name), b.slow(name)), name
-    assert np.array_equal(a.window("state"), b.window("state"))
-    ta, xa = a.timeseries()
-    tb, xb = b.timeseries()
-    assert np.array_equal(ta, tb) and np.array_equal(xa, xb)
+    assert_same_result(cold, warm, 3)

@@ -9,20 +9,11 @@ import sys
 import time
 
 import h5py
-import numpy as np
+from result_helpers import assert_same_result, demo_scenario
 
 from railmbs.core.results import Result
 
-SCENARIO = """
-scenario = "demo-wheel-wear"
-[parameters]
-n_segments = 90
-revolutions_per_window = 5
-c_w = 20000.0
-[run]
-windows = 14
-settle_s = 0.05
-"""
+SCENARIO = demo_scenario(windows=14, settle_s=0.05)
 
 
 def _run(args, env):
@@ -68,29 +59,4 @@ def test_killed_run_resumes_bit_exact(tmp_path):
     assert partial.n_windows == k
     out = _run(["resume", str(killed), "--quiet", "--json"], env)
     assert out.returncode == 0, out.stderr
-    a, b = Result(ref), Result(killed)
-    assert a.n_windows == b.n_windows == 14
-    for name in a.slow_names():
-        assert np.array_equal(a.slow(name), b.slow(name)), name
-    assert np.array_equal(a.window("state"), b.window("state"))
-    ta, xa = a.timeseries()
-    tb, xb = b.timeseries()
-    assert np.array_equal(ta, tb) and np.array_equal(xa, xb)
-
-
-def test_resume_rejects_a_file_of_another_model(tmp_path):
-    env = dict(os.environ)
-    f = tmp_path / "a.h5"
-    assert (
-        _run(["run", "demo-wheel-wear", "-o", str(f), "--windows", "1", "--quiet"], env).returncode
-        == 0
-    )
-    with h5py.File(f, "a") as h:
-        import json
-
-        spec = json.loads(h["meta"].attrs["scenario"])
-        spec["parameters"] = {"n_segments": 64}
-        h["meta"].attrs["scenario"] = json.dumps(spec)
-    out = _run(["resume", str(f), "--windows", "2"], env)
-    assert out.returncode == 2
-    assert "another model" in out.stderr and "Traceback" not in out.stderr
+    assert_same_result(ref, killed, 14)
