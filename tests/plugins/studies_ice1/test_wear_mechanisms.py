@@ -243,3 +243,54 @@ def test_rolling_governor_rate_follows_the_mean_worn_radius():
     load[:] = 0.0
     spin_drive_kernel(0.0, ei0, ef, z, mk_rot, z, mk_omg, load, slow, aux)
     assert load[0, 4] == pytest.approx(d * (v0 / r_ref - omega), rel=1e-12)
+
+
+# ----------------------------------------------------------------------- unbalance path
+def _load_harmonics(layout):
+    """First harmonic [N] (complex, at the spin frequency) of each wheel's normal load."""
+    from test_hard_cases import _history, _normal
+
+    scen, model, x, hist = _history(1.0, unbalance=layout, speed_km_h=264.0, calibration="paper")
+    omega = scen.vehicle.speed_m_s / P.WHEEL_RADIUS_M
+    t = (np.arange(len(hist)) + 1) * 1e-3
+    sel = t > 0.5  # after the start transient
+    out = {}
+    for w in WHEELS:
+        n = _normal(hist, w)[sel]
+        a = np.column_stack([np.ones(sel.sum()), np.cos(omega * t[sel]), np.sin(omega * t[sel])])
+        c, *_ = np.linalg.lstsq(a, n, rcond=None)
+        out[w] = c[1] + 1j * c[2]
+    return scen, omega, out
+
+
+def _unbalances(scen, layout):
+    from railmbs.plugins.bodies_flexible.unbalance import layout_unbalances
+
+    return layout_unbalances(scen.vehicle.bodies[0], layout)
+
+
+def test_static_unbalance_loads_both_wheels_in_phase_by_hand():
+    """Rotating force Omega^2 sum(U_i n_i) (paper eq. 9), shared by the wheels in phase; the
+    wheelset's bounce on the track (about 80 Hz) amplifies the 25 Hz excitation by <= 1.2."""
+    scen, omega, h = _load_harmonics("db-limit-static")
+    u = _unbalances(scen, "db-limit-static")
+    u_net = abs(sum(x.unbalance_kg_m * np.exp(1j * x.angle_rad) for x in u))
+    assert u_net == pytest.approx(2 * 0.050 - 4 * 0.016)  # wheels opposite the discs (Fig. 5)
+    f_hand = omega**2 * u_net
+    left, right = h["wheel_left"], h["wheel_right"]
+    assert abs(left - right) < 1e-3 * abs(left)  # in phase, equal
+    assert 1.0 <= abs(left + right) / f_hand <= 1.2
+
+
+def test_dynamic_unbalance_loads_the_wheels_in_antiphase_by_hand():
+    """The antisymmetric path: a couple unbalance sum(P_i) spinning at Omega needs the rotating
+    moment Omega^2 sum(P_i n_i) (Euler; paper eq. 10-11); its roll component is carried by the
+    two contacts, +-M / (2 l0) in antiphase (l0 = 0.7475 m, the wheel rim centres); the roll of
+    the wheelset on the track (well above 25 Hz) amplifies it by <= 1.2."""
+    scen, omega, h = _load_harmonics("db-limit-dynamic")
+    p = _unbalances(scen, "db-limit-dynamic")
+    p_net = abs(sum(x.product_kg_m2 * np.exp(1j * x.angle_rad) for x in p))
+    dn_hand = omega**2 * p_net / (2 * 0.7475)
+    left, right = h["wheel_left"], h["wheel_right"]
+    assert abs(left + right) < 1e-3 * abs(left)  # antiphase, equal
+    assert 1.0 <= abs(left) / dn_hand <= 1.2
