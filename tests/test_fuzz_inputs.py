@@ -6,7 +6,7 @@ The outcome must be a successful read or :class:`~railmbs.core.errors.InputError
 message names the file; any other exception (a traceback from deep inside) fails. A reader
 that hangs fails by the per-example deadline.
 
-CI runs ``RAILMBS_FUZZ_EXAMPLES`` examples per format (default 150, derandomised by the CI
+CI runs ``RAILMBS_FUZZ_EXAMPLES`` examples per format (default 300, derandomised by the CI
 profile); ``RAILMBS_FUZZ_EXAMPLES=5000 python -m pytest -m fuzz`` runs thousands locally.
 """
 
@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 from railmbs.core.errors import InputError
 
 pytestmark = pytest.mark.fuzz
-N_EXAMPLES = int(os.environ.get("RAILMBS_FUZZ_EXAMPLES", "150"))
+N_EXAMPLES = int(os.environ.get("RAILMBS_FUZZ_EXAMPLES", "300"))
 FUZZ = settings(
     max_examples=N_EXAMPLES,
     deadline=timedelta(seconds=20),
