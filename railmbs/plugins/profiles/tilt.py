@@ -39,13 +39,22 @@ def _asymmetry(y: np.ndarray, z: np.ndarray, theta: float, depth_m: float) -> tu
         d = np.interp(axis + sv, yk, zk) - np.interp(axis - sv, yk, zk)
         return float(np.mean(d * d))
 
-    res = minimize_scalar(err, bounds=(lo + 0.3 * half, hi - 0.3 * half), method="bounded")
+    # coarse grid, then a bounded refinement in the best bracket (the mismatch has local
+    # minima where the compared window's ends cross features of the head)
+    grid = np.linspace(lo + 0.3 * half, hi - 0.3 * half, 41)
+    vals = [err(g) for g in grid]
+    k = int(np.argmin(vals))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    res = minimize_scalar(err, bounds=(a, b), method="bounded", options={"xatol": 1e-7})
+    if res.fun > vals[k]:
+        return float(vals[k]), float(grid[k])
     return float(res.fun), float(res.x)
 
 
 def head_tilt_rad(profile, depth_m: float = HEAD_DEPTH_M) -> float:
     """Tilt [rad] of the head's symmetry axis of a rail ``profile`` (positive: the head is
-    rotated like a rail inclined towards negative y, i.e. towards its gauge side).
+    rotated like a rail inclined towards negative y, i.e. towards its gauge side); found within
+    +-0.065 rad.
 
     Parameters
     ----------
@@ -58,7 +67,9 @@ def head_tilt_rad(profile, depth_m: float = HEAD_DEPTH_M) -> float:
     if cached is not None and cached[0] == depth_m:
         return cached[1]
     y, z = profile.sample(801)
-    grid = np.linspace(-0.08, 0.08, 33)
+    # tilts of practice are 0 ... 1:20 (0.05 rad); beyond +-0.065 rad other (flank) symmetries
+    # appear
+    grid = np.linspace(-0.065, 0.065, 27)
     errs = [_asymmetry(y, z, t, depth_m)[0] for t in grid]
     k = int(np.argmin(errs))
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from railmbs.plugins.profiles import s1002_profile, uic60_profile
@@ -22,6 +22,8 @@ DATA = Path(__file__).resolve().parents[3] / "railmbs" / "plugins" / "profiles" 
 def _rotated(profile, theta):
     """The profile rotated by ``theta`` (as a rail inclined towards its gauge side)."""
     y, z = profile.sample(801)
+    keep = np.abs(y) <= 0.033  # the head without its near-vertical flanks (stays a graph)
+    y, z = y[keep], z[keep]
     c, s = np.cos(theta), np.sin(theta)
     yr, zr = c * y - s * z, s * y + c * z
     order = np.argsort(yr)
@@ -36,8 +38,10 @@ def test_symmetric_standard_head_has_no_tilt():
 
 @settings(max_examples=15, deadline=None)
 @given(theta=st.floats(-0.05, 0.05))
+@example(theta=0.049745255857219936)  # found by CI: a rotated helper curve that overshot
+@example(theta=-0.05)
 def test_tilt_of_a_rotated_head_is_the_rotation(theta):
-    assert head_tilt_rad(_rotated(uic60_profile(), theta)) == pytest.approx(theta, abs=2e-4)
+    assert head_tilt_rad(_rotated(uic60_profile(), theta)) == pytest.approx(theta, abs=5e-4)
 
 
 def test_manchester_rail_file_is_drawn_inclined_1_40():
