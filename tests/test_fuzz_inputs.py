@@ -73,7 +73,13 @@ def mutated(draw, original: bytes) -> bytes:
     return b"\n".join(lines)
 
 
-def _check(reader, data: bytes, suffix: str, name: str = "fuzzed"):
+#: The two allowed outcomes of reading a fuzzed file.
+OUTCOMES = ("read", "rejected")
+
+
+def _check(reader, data: bytes, suffix: str, name: str = "fuzzed") -> str:
+    """``"read"`` or ``"rejected"`` (one-line InputError naming the file); anything else
+    (another exception, a multi-line or anonymous message) fails."""
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / f"{name}{suffix}"
         path.write_bytes(data)
@@ -83,6 +89,8 @@ def _check(reader, data: bytes, suffix: str, name: str = "fuzzed"):
             msg = str(exc)
             assert "\n" not in msg.strip(), msg
             assert path.name in msg or str(path) in msg, msg
+            return "rejected"
+        return "read"
 
 
 # ----------------------------------------------------------------------------- originals
@@ -160,7 +168,7 @@ ROTOR = _rotor_toml()
 @FUZZ
 @given(data=mutated(ROTOR))
 def test_fuzz_rotor_toml(data):
-    _check(_read_rotor, data, ".toml")
+    assert _check(_read_rotor, data, ".toml") in OUTCOMES
 
 
 SID_TEXT = _small_sid_text()
@@ -169,7 +177,7 @@ SID_TEXT = _small_sid_text()
 @FUZZ
 @given(data=mutated(SID_TEXT))
 def test_fuzz_sid_ascii(data):
-    _check(_read_sid, data, ".sid")
+    assert _check(_read_sid, data, ".sid") in OUTCOMES
 
 
 @pytest.mark.parametrize(
@@ -183,7 +191,7 @@ def test_fuzz_profile_files(name):
     @settings(FUZZ, max_examples=max(10, N_EXAMPLES // 3))
     @given(data=mutated(original))
     def run(data):
-        _check(_read_profile, data, suffix)
+        assert _check(_read_profile, data, suffix) in OUTCOMES
 
     run()
 
@@ -199,7 +207,7 @@ def _plain_profile() -> bytes:
 def test_fuzz_plain_profile(data, suffix):
     if suffix == ".csv":
         data = data.replace(b" ", b",")
-    _check(_read_profile, data, suffix)
+    assert _check(_read_profile, data, suffix) in OUTCOMES
 
 
 def _matrix_files() -> dict[str, bytes]:
@@ -232,7 +240,7 @@ def test_fuzz_matrix_files(kind):
     @settings(FUZZ, max_examples=max(10, N_EXAMPLES // 3))
     @given(data=mutated(MATRICES[kind]))
     def run(data):
-        _check(_read_matrix, data, suffix)
+        assert _check(_read_matrix, data, suffix) in OUTCOMES
 
     run()
 
@@ -243,7 +251,7 @@ NODES = b"node,x_m,y_m,z_m,marker\n1,0,0,0,a\n2,1,0,0,\n3,1,1,0,b\n4,0,1,0.5,\n"
 @FUZZ
 @given(data=mutated(NODES))
 def test_fuzz_node_table(data):
-    _check(_read_nodes, data, ".csv")
+    assert _check(_read_nodes, data, ".csv") in OUTCOMES
 
 
 SCENARIO = b"""scenario = "demo-wheel-wear"
@@ -260,7 +268,7 @@ settle_s = 0.05
 @settings(FUZZ, max_examples=max(10, N_EXAMPLES // 3))
 @given(data=mutated(SCENARIO))
 def test_fuzz_scenario_toml(data):
-    _check(_read_scenario, data, ".toml")
+    assert _check(_read_scenario, data, ".toml") in OUTCOMES
 
 
 def test_fuzz_result_hdf5(tmp_path):
@@ -294,7 +302,10 @@ def test_fuzz_result_hdf5(tmp_path):
         for pos, val in flips:
             data[pos] ^= val
         try:
-            _check(read, bytes(data[: max(cut, 0)] if cut < len(original) else data), ".h5")
+            assert (
+                _check(read, bytes(data[: max(cut, 0)] if cut < len(original) else data), ".h5")
+                in OUTCOMES
+            )
         except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:
             # h5py may raise on a damaged dataset after the file opened: must be wrapped
             raise AssertionError(f"unwrapped {type(exc).__name__}: {exc}") from None

@@ -206,6 +206,7 @@ def test_calibrated_set_matches_its_stored_reference(tmp_path):
     got = paper_short_summary(tmp_path)
     ref = json.loads(PAPER_REFERENCE.read_text())[PAPER_SCENARIO]
     _compare(got, ref, rtol=1e-4)
+    assert all(got[w]["mass_loss_kg"] > 0 for w in WHEELS)
 
 
 def test_reference_tolerance_catches_a_10_percent_change_of_the_calibrated_parameter(tmp_path):
