@@ -295,3 +295,23 @@ def test_dynamic_unbalance_loads_the_wheels_in_antiphase_by_hand():
     left, right = h["wheel_left"], h["wheel_right"]
     assert abs(left + right) < 1e-3 * abs(left)  # antiphase, equal
     assert 1.0 <= abs(left) / dn_hand <= 1.2
+
+
+def test_lateral_offset_longitudinal_creepage_equals_rolling_radius_difference():
+    """Off centre, the wheels roll on radii r_i = r0 + z_w(y_i) of the S1002 profile at their
+    contact points y_i; with one spin rate the longitudinal creepages differ by
+    xi_L - xi_R = -omega (r_L - r_R) / V0 (kinematics; the elastic wheelset's rim tilt under
+    load moves the points, so the points are read from the contact records, not from the
+    rigid-wheelset contact table)."""
+    from railmbs.plugins.profiles import s1002_profile
+
+    scen, model, x, recs = _steady(lateral_offset_m=2.0e-3)
+    y = x[model.index("wheelset.y")]
+    omega = x[model.index("wheelset.ry_dot")]
+    assert 1.0e-3 < y < 3.0e-3
+    wheel = s1002_profile()
+    r = {w: P.WHEEL_RADIUS_M + float(wheel.height(recs[w][cp.Y_WHEEL_M])) for w in WHEELS}
+    assert r["wheel_left"] > r["wheel_right"]  # displaced to the left
+    dxi = recs["wheel_left"][cp.XI] - recs["wheel_right"][cp.XI]
+    v0 = scen.vehicle.speed_m_s
+    assert dxi == pytest.approx(-omega * (r["wheel_left"] - r["wheel_right"]) / v0, rel=0.10)
