@@ -112,7 +112,11 @@ def ice1(
     mech = dict(_MECHANISM_DEFAULTS)
     mech.update(CALIBRATIONS[calibration])
     mech.update({k: v for k, v in explicit.items() if v is not None})
-    mech["spin_reference_follows_wear"] = bool(mech["spin_reference_follows_wear"])
+    if not isinstance(mech["spin_reference_follows_wear"], bool):
+        raise InputError(
+            f"{where}: parameter 'spin_reference_follows_wear' must be true or false, got "
+            f"{mech['spin_reference_follows_wear']!r}"
+        )
     law_params = {}
     if wear_threshold_w_m2 is not None:
         if not (isinstance(wear_threshold_w_m2, (int, float)) and wear_threshold_w_m2 > 0):
