@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 
 from railmbs.core.results import Result
@@ -32,3 +35,14 @@ def assert_same_result(path_a, path_b, windows: int) -> None:
     ta, xa = a.timeseries()
     tb, xb = b.timeseries()
     assert np.array_equal(ta, tb) and np.array_equal(xa, xb)
+
+
+def railmbs_cli(*args: str, env=None, timeout_s: float = 900) -> subprocess.CompletedProcess:
+    """Run ``python -m railmbs.cli ARGS`` in a fresh process; output captured as text."""
+    return subprocess.run(
+        [sys.executable, "-m", "railmbs.cli", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=timeout_s,
+    )

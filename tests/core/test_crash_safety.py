@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 import pytest
-from result_helpers import demo_scenario
+from result_helpers import demo_scenario, railmbs_cli
 
 from railmbs.core.errors import InputError
 from railmbs.core.results import Result
@@ -29,13 +29,7 @@ ENV = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE"}
 
 
 def _cli(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "railmbs.cli", *args],
-        capture_output=True,
-        text=True,
-        env=ENV,
-        timeout=600,
-    )
+    return railmbs_cli(*args, env=ENV, timeout_s=600)
 
 
 def _final(path):

@@ -4,10 +4,8 @@ compiled kernels come from a cold (empty) or a warm cache."""
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 
-from result_helpers import assert_same_result, demo_scenario
+from result_helpers import assert_same_result, demo_scenario, railmbs_cli
 
 SCENARIO = demo_scenario(windows=3, settle_s=0.05)
 
@@ -15,13 +13,7 @@ SCENARIO = demo_scenario(windows=3, settle_s=0.05)
 def _run(tmp_path, out, env):
     scen = tmp_path / "s.toml"
     scen.write_text(SCENARIO)
-    res = subprocess.run(
-        [sys.executable, "-m", "railmbs.cli", "run", str(scen), "-o", str(out), "--quiet"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=900,
-    )
+    res = railmbs_cli("run", str(scen), "-o", str(out), "--quiet", env=env)
     assert res.returncode == 0, res.stderr
 
 

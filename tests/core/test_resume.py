@@ -9,7 +9,7 @@ import sys
 import time
 
 import h5py
-from result_helpers import assert_same_result, demo_scenario
+from result_helpers import assert_same_result, demo_scenario, railmbs_cli
 
 from railmbs.core.results import Result
 
@@ -17,13 +17,7 @@ SCENARIO = demo_scenario(windows=14, settle_s=0.05)
 
 
 def _run(args, env):
-    return subprocess.run(
-        [sys.executable, "-m", "railmbs.cli", *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=600,
-    )
+    return railmbs_cli(*args, env=env, timeout_s=600)
 
 
 def _complete(path) -> int:

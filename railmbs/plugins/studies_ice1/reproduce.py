@@ -70,6 +70,9 @@ WEAR_SCENARIOS = (
     "ice1-dynamic-unbalance",
 )
 
+#: The order of the initial out-of-roundness of each scenario (Figs. 12-15).
+INITIAL_ORDER = {"ice1-oor1": 1, "ice1-oor2": 2, "ice1-oor3": 3, "ice1-oor5": 5}
+
 #: The model sets that ``reproduce paper`` runs: the physical default (free rolling) and the
 #: calibrated set ``calibration = "paper"`` (scenario files ``ice1-paper-*``; docs/studies.md).
 SETS = {
@@ -210,7 +213,7 @@ def _wear_row(name: str, data: dict[str, Any]) -> dict[str, Any]:
     amps = np.asarray(hist["order_amplitudes_mm"])
     dist = np.asarray(hist["equivalent_distance_km"])
     base = next((b for b in WEAR_SCENARIOS if SETS["paper"][b] == name), name)
-    n0 = {"ice1-oor1": 1, "ice1-oor2": 2, "ice1-oor3": 3, "ice1-oor5": 5}.get(base)
+    n0 = INITIAL_ORDER.get(base)
     growth = None
     if n0 and amps.size and dist[-1] > 0 and amps.shape[1] >= n0 and amps[0, n0 - 1] > 0:
         # exponential growth rate of the initial order over the run [1/10^4 km]

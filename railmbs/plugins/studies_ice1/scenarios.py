@@ -96,18 +96,8 @@ def ice1(
             f"{where}: parameter 'calibration' must be one of {sorted(CALIBRATIONS)}, "
             f"got {calibration!r}"
         )
-    explicit = {
-        "spin": spin,
-        "spin_reference_radius_offset_m": spin_reference_radius_offset_m,
-        "spin_reference_follows_wear": spin_reference_follows_wear,
-        "spin_governor_damping_n_m_s_rad": spin_governor_damping_n_m_s_rad,
-        "brake_torque_n_m": brake_torque_n_m,
-        "yaw_misalignment_rad": yaw_misalignment_rad,
-        "lateral_offset_m": lateral_offset_m,
-        "modal_damping_ratio": modal_damping_ratio,
-        "wear_width_mode": wear_width_mode,
-        "wear_band_width_m": wear_band_width_m,
-    }
+    given = locals()
+    explicit = {key: given[key] for key in _MECHANISM_DEFAULTS}
     # defaults (free rolling) < calibrated set < keys given explicitly
     mech = dict(_MECHANISM_DEFAULTS)
     mech.update(CALIBRATIONS[calibration])

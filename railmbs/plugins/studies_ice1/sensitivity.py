@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.studies_ice1.reproduce import Task, run_all
+from railmbs.plugins.studies_ice1.reproduce import INITIAL_ORDER, Task, run_all
 
 #: (label, parameter overrides); the first entry is the free-rolling reference.
 GRID: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -61,7 +61,6 @@ GRID: tuple[tuple[str, dict[str, Any]], ...] = (
     ),
 )
 SCENARIOS = ("ice1-oor2", "ice1-oor3")
-INITIAL_ORDER = {"ice1-oor1": 1, "ice1-oor2": 2, "ice1-oor3": 3, "ice1-oor5": 5}
 
 
 def _set_args(overrides: dict[str, Any]) -> tuple[str, ...]:
