@@ -10,8 +10,13 @@ combination can be detected and warned about.
 
 from __future__ import annotations
 
+import hashlib
+
 import numpy as np
 from scipy.optimize import minimize_scalar
+
+#: Tilts found so far, by a digest of the sampled shape and the depth [rad].
+_TILT_BY_SHAPE: dict[tuple[str, float], float] = {}
 
 #: Depth of the head region used [m]: the crown and the gauge corners, above the flanks.
 HEAD_DEPTH_M = 0.012
@@ -67,6 +72,10 @@ def head_tilt_rad(profile, depth_m: float = HEAD_DEPTH_M) -> float:
     if cached is not None and cached[0] == depth_m:
         return cached[1]
     y, z = profile.sample(801)
+    key = (hashlib.sha1(y.tobytes() + z.tobytes()).hexdigest(), float(depth_m))
+    if key in _TILT_BY_SHAPE:  # the same rail shape from another profile object
+        profile._head_tilt_cache = (depth_m, _TILT_BY_SHAPE[key])
+        return _TILT_BY_SHAPE[key]
     # tilts of practice are 0 ... 1:20 (0.05 rad); beyond +-0.065 rad other (flank) symmetries
     # appear
     grid = np.linspace(-0.065, 0.065, 27)
@@ -79,6 +88,7 @@ def head_tilt_rad(profile, depth_m: float = HEAD_DEPTH_M) -> float:
         method="bounded",
         options={"xatol": 1e-5},
     )
+    _TILT_BY_SHAPE[key] = float(res.x)
     try:
         profile._head_tilt_cache = (depth_m, float(res.x))
     except AttributeError:  # a profile class with slots: no cache

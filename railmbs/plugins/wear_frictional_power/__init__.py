@@ -1,7 +1,8 @@
 """railmbs plugin 'wear_frictional_power': the Krause–Poll frictional-power wear law
 (``krause-poll``, paper §5.1), the wheel-surface discretisation (Fig. 9, eq. 15–18), the
 compiled wheel-wear observer and the wear feedback on the slow time scale (§5.2, Fig. 10), the
-out-of-roundness analysis and the ``railmbs wear-rate`` and ``railmbs report`` commands.
+out-of-roundness analysis, the frequency-domain wear stability and the ``railmbs wear-rate``,
+``railmbs report`` and ``railmbs wear-stability`` commands.
 
 Python API: :func:`~railmbs.plugins.wear_frictional_power.process.add_wheel_wear` adds a wheel's
 radius map, observer and slow process to a vehicle in one call.
@@ -38,9 +39,14 @@ def railmbs_observers():
 
 @hookimpl
 def railmbs_cli_commands():
-    from railmbs.plugins.wear_frictional_power import cli, report
+    from railmbs.plugins.wear_frictional_power import cli, report, stability_cli
 
     return {
+        "wear-stability": Command(
+            help="frequency-domain wear stability: growth rate of every out-of-roundness order",
+            configure=stability_cli.configure,
+            run=stability_cli.run,
+        ),
         "wear-rate": Command(
             help="mass-loss rate of a wear law at one operating point",
             configure=cli.configure,
