@@ -420,7 +420,8 @@ class OrderResult:
     drift_rad_per_10000_km : list of float
         Rotation of the polygon on the wheel, ``-Im λ / n`` [rad/(10⁴ km)].
     pattern : list of str
-        ``"in-phase"``, ``"anti-phase"`` or the right/left ratio of the eigenvector.
+        ``"in-phase"``, ``"anti-phase"`` or the right/left ratio of the eigenvector, with the
+        phases taken at the contacts (in phase: both wheels' bumps reach the rails together).
     eigenvectors : ndarray (n_wheels, n_patterns), complex
     matrix_per_m : ndarray (n_wheels, n_wheels), complex
         ``Λ`` [1/m].
@@ -547,7 +548,10 @@ def analyse_plant(
             speed_km_h=float(speed_km_h if speed_km_h is not None else 3.6 * V),
             growth_rate_per_10000_km=[float(v) for v in lam.real * M_PER_10000_KM],
             drift_rad_per_10000_km=[float(v) for v in -lam.imag * M_PER_10000_KM / n],
-            pattern=[pattern_label(vec[:, p]) for p in range(vec.shape[1])],
+            # in phase = the bumps of both wheels meet the rails at the same time
+            pattern=[
+                pattern_label(vec[:, p] * np.exp(1j * n * delta)) for p in range(vec.shape[1])
+            ],
             eigenvectors=vec,
             matrix_per_m=Lam,
         )
@@ -779,7 +783,7 @@ def _rescaled_state(prev_plant: ModelWearPlant, model, factor: float) -> np.ndar
 
 
 def wear_stability(
-    scenario: str,
+    scenario: Any,
     orders: Sequence[int] = tuple(range(1, 21)),
     speeds_km_h: Sequence[float] | None = None,
     *,
@@ -794,8 +798,9 @@ def wear_stability(
 
     Parameters
     ----------
-    scenario : str
-        Registered scenario name or scenario file; it must contain wheel-wear processes.
+    scenario : str or Scenario
+        Registered scenario name or scenario file (or a built Scenario, analysed at its own
+        speed); it must contain wheel-wear processes.
     orders : sequence of int
         Out-of-roundness orders, ``1 <= n <= n_phi / 4``.
     speeds_km_h : sequence of float, optional
@@ -829,11 +834,19 @@ def wear_stability(
             f"to +-2 resolved), got harmonics={harmonics}, samples={samples}"
         )
     overrides = dict(overrides or {})
-    base = load(scenario, overrides)
+    if isinstance(scenario, str):
+        base = load(scenario, overrides)
+    else:  # a Scenario object: analysed at its own speed
+        base = scenario
+        if speeds_km_h is not None or overrides:
+            raise InputError(
+                "wear-stability: a Scenario object is analysed at its own speed and settings; "
+                "pass a scenario name or file for speeds or overrides"
+            )
     procs = [p for p in base.processes if hasattr(p, "n_phi") and hasattr(p, "observer")]
     if not procs:
         raise InputError(
-            f"wear-stability: scenario '{scenario}' has no wear law (no wheel-wear process); "
+            f"wear-stability: scenario '{base.name}' has no wear law (no wheel-wear process); "
             "choose a scenario with a wear process"
         )
     check_orders(orders, min(p.n_phi for p in procs))
