@@ -387,7 +387,10 @@ def harmonic_balance(
             for b, kk in enumerate(ks):
                 big[a * N : (a + 1) * N, b * N : (b + 1) * N] -= lin.A_harm[k - kk]
         fac = None
-        if carrier != 0:
+        # a sideband at zero frequency meets the neutral spin phase (a Floquet exponent 0 of
+        # a wheelset without angle stiffness): minimum-norm solution, the neutral phase is
+        # not excited
+        if all(abs(carrier + k) > 1e-12 for k in ks):
             try:
                 lu = sla.lu_factor(big, check_finite=True)
                 if np.all(np.isfinite(lu[0])) and np.min(np.abs(np.diag(lu[0]))) > 0:
@@ -425,10 +428,20 @@ class OrderResult:
     eigenvectors : ndarray (n_wheels, n_patterns), complex
     matrix_per_m : ndarray (n_wheels, n_wheels), complex
         ``Λ`` [1/m].
+    conjugate_matrix_per_m : ndarray (n_wheels, n_wheels), complex
+        ``Γ`` [1/m] of ``da/ds = Λ a + Γ conj(a)``: nonzero when the steady rolling is not
+        invariant under rotation of the wheel (unbalances) and ``2n <= harmonics``.
+    phase_locked : bool
+        ``Γ`` counts: the growth depends on the phase of the shape against the steady
+        periodic rolling; the rates are those of the real form (eigenvalues of the 4x4 real
+        matrix, a conjugate pair counted once).
     transfer_to_2n : list of float
         ``|T_n|`` per pattern: ``d a_2n / ds = T_n a_n²`` [1/(mm 10⁴ km)], largest wheel.
     mean_loss_per_amplitude2 : list of float
         Extra mean radius-loss rate ``d r_0 / ds = M_n |a_n|²`` [1/(mm 10⁴ km)] per pattern.
+    forced_wear_mm_per_10000_km : list of float or None
+        Order-n wear of round wheels by a periodic steady rolling (unbalances), per wheel
+        [mm/(10⁴ km)]; only for ``n <= (samples - 1) // 2``, else None.
     """
 
     order: int
@@ -438,8 +451,34 @@ class OrderResult:
     pattern: list[str]
     eigenvectors: np.ndarray
     matrix_per_m: np.ndarray
+    conjugate_matrix_per_m: np.ndarray | None = None
+    phase_locked: bool = False
     transfer_to_2n: list[float] = field(default_factory=list)
     mean_loss_per_amplitude2: list[float] = field(default_factory=list)
+    forced_wear_mm_per_10000_km: list[float] | None = None
+    forced_pattern: str | None = None
+    forced_per_m: np.ndarray | None = None
+
+    def amplitude_after_km(
+        self, distance_km: float, initial_m: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Order-n amplitude per wheel [m] after ``distance_km`` of the linear wear loop.
+
+        ``da/ds = Λ a + F`` (``Γ`` left out) from ``a(0) = initial_m`` (complex per wheel,
+        default round wheels), ``F`` the forced wear of a periodic steady rolling.
+        """
+        import scipy.linalg as sla
+
+        nw = self.matrix_per_m.shape[0]
+        a0 = np.zeros(nw, complex) if initial_m is None else np.asarray(initial_m, complex)
+        f = np.zeros(nw, complex) if self.forced_per_m is None else self.forced_per_m
+        s_m = 1e3 * float(distance_km)
+        # augmented exponential: d[a; 1]/ds = [[Λ, F], [0, 0]] [a; 1]
+        big = np.zeros((nw + 1, nw + 1), complex)
+        big[:nw, :nw] = self.matrix_per_m * s_m
+        big[:nw, nw] = f * s_m
+        out = sla.expm(big) @ np.concatenate([a0, [1.0]])
+        return np.abs(out[:nw])
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -448,9 +487,40 @@ class OrderResult:
             "growth_rate_per_10000_km": self.growth_rate_per_10000_km,
             "drift_rad_per_10000_km": self.drift_rad_per_10000_km,
             "pattern": self.pattern,
+            "phase_locked": self.phase_locked,
             "transfer_to_2n": self.transfer_to_2n,
             "mean_loss_per_amplitude2": self.mean_loss_per_amplitude2,
+            "forced_wear_mm_per_10000_km": self.forced_wear_mm_per_10000_km,
+            "forced_pattern": self.forced_pattern,
         }
+
+
+def _growth_modes(Lam: np.ndarray, Gam: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (largest real part first) and complex wheel patterns of the wear loop.
+
+    Without ``Γ`` the eigen-pairs of ``Λ``. With ``Γ``, ``a = a_r + i a_i`` and the real form
+    ``d[a_r; a_i]/ds = R [a_r; a_i]``; a complex-conjugate pair of ``R`` is counted once
+    (the member with the nonzero pattern), a real eigenvalue is a pattern locked in phase to
+    the steady rolling.
+    """
+    nw = Lam.shape[0]
+    if Gam is None:
+        lam, vec = np.linalg.eig(Lam)
+    else:
+        P, M = Lam + Gam, Lam - Gam
+        R = np.block([[P.real, -M.imag], [P.imag, M.real]])
+        mu, U = np.linalg.eig(R)
+        A = U[:nw] + 1j * U[nw:]
+        # a pair (λ, conj λ) of R without Γ: the member with the nonzero pattern a counts
+        weight = np.linalg.norm(A, axis=0) / np.linalg.norm(U, axis=0)
+        order = sorted(range(mu.size), key=lambda k: (-round(float(weight[k]), 2), -mu[k].real))
+        sel = order[:nw]
+        lam, vec = mu[sel], A[:, sel]
+    srt = np.argsort(-lam.real)
+    lam, vec = lam[srt], vec[:, srt]
+    big = np.argmax(np.abs(vec), axis=0)
+    vec = vec / vec[big, range(vec.shape[1])]
+    return lam, vec
 
 
 def pattern_label(v: np.ndarray, tol: float = 0.05) -> str:
@@ -521,6 +591,7 @@ def analyse_plant(
         G = np.mean([plant.footprint(j, n) for j in range(J)], axis=0)
         X_all = []  # per input wheel: demodulated X(t_j) (J, N)
         Lam = np.zeros((nw, nw), dtype=complex)
+        Gam = np.zeros((nw, nw), dtype=complex)
         for w in range(nw):
             e_w = np.zeros(nw, dtype=complex)
             e_w[w] = 1.0
@@ -539,10 +610,17 @@ def analyse_plant(
                 np.einsum("jon,jn->jo", lin.C, Xd) + bw / carrier_t[:, None], axis=0
             )  # (n_w,)
             Lam[:, w] = -G * w0 * np.exp(-1j * n * delta) / (2 * np.pi * V)
-        lam, vec = np.linalg.eig(Lam)
-        srt = np.argsort(-lam.real)
-        lam, vec = lam[srt], vec[:, srt]
-        vec = vec / vec[np.argmax(np.abs(vec), axis=0), range(vec.shape[1])]
+            ks = -2 * n * s  # sideband that deposits order -n: couples to the conjugate
+            if abs(ks) <= harmonics:
+                wk = np.mean(
+                    (np.einsum("jon,jn->jo", lin.C, Xd) + bw / carrier_t[:, None])
+                    * np.exp(-1j * ks * theta)[:, None],
+                    axis=0,
+                )
+                c = wk * np.exp(2j * n * phi_ref[0])
+                Gam[:, w] = -G * np.conj(c) * np.exp(-1j * n * delta) / (2 * np.pi * V)
+        locked = bool(np.abs(Gam).max() > 1e-3 * max(np.abs(Lam).max(), 1e-300))
+        lam, vec = _growth_modes(Lam, Gam if locked else None)
         res = OrderResult(
             order=int(n),
             speed_km_h=float(speed_km_h if speed_km_h is not None else 3.6 * V),
@@ -554,7 +632,19 @@ def analyse_plant(
             ],
             eigenvectors=vec,
             matrix_per_m=Lam,
+            conjugate_matrix_per_m=Gam,
+            phase_locked=locked,
         )
+        if n <= (J - 1) // 2:  # forced wear of order n by the steady (periodic) rolling
+            c_n = np.mean(lin.W0 * np.exp(-1j * n * (phi_ref[:, None] + delta[None, :])), axis=0)
+            # the radius deviation decreases where the steady wear is large: d a / ds = -F
+            forced = -2.0 * G * c_n / (2 * np.pi * V)
+            res.forced_per_m = forced
+            res.forced_wear_mm_per_10000_km = [
+                float(v) for v in np.abs(forced) * 1e3 * M_PER_10000_KM
+            ]
+            if np.abs(forced).max() > 0:
+                res.forced_pattern = pattern_label(forced * np.exp(1j * n * delta))
         if second_order:
             G2 = np.mean([plant.footprint(j, 2 * n) for j in range(J)], axis=0)
             carrier2 = carrier_t**2
