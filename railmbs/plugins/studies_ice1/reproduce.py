@@ -322,9 +322,10 @@ def write_report(results: dict[str, dict[str, Any]], out_dir: str | Path) -> Pat
 def configure(parser) -> None:
     parser.add_argument(
         "what",
-        choices=["paper", "sensitivity"],
+        choices=["paper", "sensitivity", "wear-stability"],
         help="paper: Fig. 11 and the wear studies of both model sets; sensitivity: the "
-        "mechanisms of steady creepage over their ranges (docs/studies.md)",
+        "mechanisms of steady creepage over their ranges (docs/studies.md); wear-stability: "
+        "frequency-domain maps, mechanism scan and unbalances (docs/wear_stability.md)",
     )
     parser.add_argument("-o", "--output", default="reproduce", help="output directory")
     parser.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
@@ -343,9 +344,26 @@ def configure(parser) -> None:
         help="model sets to run: free (free rolling, default model), paper (calibrated); "
         "default both",
     )
+    parser.add_argument(
+        "--speeds-km-h",
+        default=None,
+        help="wear-stability: speeds of the maps 'A:B:S' [km/h] (default 100:300:10)",
+    )
+    parser.add_argument(
+        "--orders", default=None, help="wear-stability: orders of the maps 'A:B' (default 1:40)"
+    )
+    parser.add_argument(
+        "--no-time-domain",
+        action="store_true",
+        help="wear-stability: skip the time-domain checks (about 2 minutes)",
+    )
 
 
 def run(args) -> int:
+    if args.what == "wear-stability":
+        from railmbs.plugins.studies_ice1.stability_study import run_wear_stability_study
+
+        return run_wear_stability_study(args)
     if args.what == "sensitivity":
         from railmbs.plugins.studies_ice1.sensitivity import run_sensitivity
 

@@ -754,14 +754,20 @@ class WearStabilityResult:
         if ax is None:
             _, ax = plt.subplots(figsize=(7, 4))
         n = [o.order for o in a.orders]
-        for p, style in ((0, "o-"), (1, "s--")):
+        for label, style in (("in-phase", "o-"), ("anti-phase", "s--")):
             vals = [
-                o.growth_rate_per_10000_km[p] if len(o.pattern) > p else np.nan for o in a.orders
+                o.growth_rate_per_10000_km[o.pattern.index(label)] if label in o.pattern else np.nan
+                for o in a.orders
             ]
-            labels = {o.pattern[p] for o in a.orders if len(o.pattern) > p}
-            tag = "first" if p == 0 else "second"
-            short = ", ".join(sorted(x for x in labels if x in ("in-phase", "anti-phase")))
-            ax.plot(n, vals, style, ms=4, label=f"{tag} eigen-pattern ({short or 'mixed'})")
+            ax.plot(n, vals, style, ms=4, label=label)
+        other = [
+            (o.order, g)
+            for o in a.orders
+            for g, lab in zip(o.growth_rate_per_10000_km, o.pattern)
+            if lab not in ("in-phase", "anti-phase")
+        ]
+        if other:
+            ax.plot(*zip(*other), "k^", ms=4, label="other left/right patterns")
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_xlabel("out-of-roundness order n [-]")
         ax.set_ylabel("growth rate Re λ [1/(10⁴ km)]")
