@@ -89,7 +89,22 @@ def static_equilibrium(
                 break
             alpha *= 0.5
         else:
-            break
+            # the Newton direction of a (nearly) singular Jacobian gives no descent:
+            # Levenberg-Marquardt steps with growing damping (More 1978, Lecture Notes in
+            # Mathematics 630)
+            JtJ = J.T @ J
+            g = J.T @ r
+            scale = float(np.max(np.diag(JtJ))) or 1.0
+            for mu in 10.0 ** np.arange(-12, 3):
+                step = np.linalg.solve(JtJ + mu * scale * np.eye(JtJ.shape[0]), -g)
+                xt = x.copy()
+                xt[unknown] += step
+                rt = residual(xt)
+                if np.all(np.isfinite(rt)) and np.linalg.norm(rt) < norm0:
+                    x, r = xt, rt
+                    break
+            else:
+                break
     if np.max(np.abs(r)) < tol * 1e3:
         return x
     worst = names[n + int(np.argmax(np.abs(r)))]

@@ -52,45 +52,55 @@ def _rate(order_result, pattern: str) -> float:
 
 def mechanism_scan(progress=None) -> list[dict[str, Any]]:
     """Growth per order and unbalance response of every sensitivity variant (frequency domain)."""
+    from railmbs.core.errors import RailmbsError
     from railmbs.plugins.studies_ice1.sensitivity import GRID
     from railmbs.plugins.wear_frictional_power.stability import wear_stability
 
     rows = []
     for label, over in GRID:
         t0 = time.perf_counter()
-        res = wear_stability("ice1-oor2", TABLE_ORDERS, overrides=over, second_order=True)
-        a = res.analyses[0]
-        row: dict[str, Any] = {
-            "variant": label,
-            "overrides": over,
-            "mean_radius_loss_mm_per_10000_km": a.mean_radius_loss_mm_per_10000_km[1],
-            "orders": {},
-        }
-        for o in a.orders:
-            row["orders"][str(o.order)] = {
-                "in_phase_per_10000_km": _rate(o, "in-phase"),
-                "anti_phase_per_10000_km": _rate(o, "anti-phase"),
-                "largest_per_10000_km": max(o.growth_rate_per_10000_km),
-                "transfer_to_2n": o.transfer_to_2n,
-            }
-        unb = {}
-        for kind in ("static", "dynamic"):
-            r = wear_stability(f"ice1-{kind}-unbalance", [1], overrides=over, second_order=False)
-            o = r.analyses[0].orders[0]
-            unb[kind] = {
-                "forced_wear_mm_per_10000_km": o.forced_wear_mm_per_10000_km[1],
-                "forced_pattern": o.forced_pattern,
-                "order1_after_73600_km_mm": 1e3 * float(o.amplitude_after_km(PAPER_DISTANCE_KM)[1]),
-            }
-        unb["dynamic_over_static"] = (
-            unb["dynamic"]["order1_after_73600_km_mm"] / unb["static"]["order1_after_73600_km_mm"]
-        )
-        row["unbalance"] = unb
+        try:
+            row = _mechanism_row(label, over, wear_stability)
+        except RailmbsError as exc:  # reported in the table, the scan goes on
+            row = {"variant": label, "overrides": over, "error": str(exc)}
         row["wall_s"] = time.perf_counter() - t0
         rows.append(row)
         if progress:
-            progress(f"{label}: {row['wall_s']:.1f} s")
+            progress(f"{label}: {row['wall_s']:.1f} s" + (" (failed)" if "error" in row else ""))
     return rows
+
+
+def _mechanism_row(label, over, wear_stability) -> dict[str, Any]:
+    """Growth per order at 256 km/h and the unbalance response of one variant."""
+    res = wear_stability("ice1-oor2", TABLE_ORDERS, overrides=over, second_order=True)
+    a = res.analyses[0]
+    row: dict[str, Any] = {
+        "variant": label,
+        "overrides": over,
+        "mean_radius_loss_mm_per_10000_km": a.mean_radius_loss_mm_per_10000_km[1],
+        "orders": {},
+    }
+    for o in a.orders:
+        row["orders"][str(o.order)] = {
+            "in_phase_per_10000_km": _rate(o, "in-phase"),
+            "anti_phase_per_10000_km": _rate(o, "anti-phase"),
+            "largest_per_10000_km": max(o.growth_rate_per_10000_km),
+            "transfer_to_2n": o.transfer_to_2n,
+        }
+    unb = {}
+    for kind in ("static", "dynamic"):
+        r = wear_stability(f"ice1-{kind}-unbalance", [1], overrides=over, second_order=False)
+        o = r.analyses[0].orders[0]
+        unb[kind] = {
+            "forced_wear_mm_per_10000_km": o.forced_wear_mm_per_10000_km[1],
+            "forced_pattern": o.forced_pattern,
+            "order1_after_73600_km_mm": 1e3 * float(o.amplitude_after_km(PAPER_DISTANCE_KM)[1]),
+        }
+    unb["dynamic_over_static"] = (
+        unb["dynamic"]["order1_after_73600_km_mm"] / unb["static"]["order1_after_73600_km_mm"]
+    )
+    row["unbalance"] = unb
+    return row
 
 
 def time_domain_checks(progress=None) -> list[dict[str, Any]]:
@@ -150,6 +160,9 @@ def write_report(data: dict[str, Any], out: Path) -> Path:
         "|---|---|" + "---|" * len(TABLE_ORDERS) + "---|---|",
     ]
     for r in data["mechanisms"]:
+        if "error" in r:
+            lines.append(f"| {r['variant']} | failed: {r['error'][:80]} |")
+            continue
         cells = [
             f"{_fmt(r['orders'][str(n)]['in_phase_per_10000_km'])} / "
             f"{_fmt(r['orders'][str(n)]['anti_phase_per_10000_km'])}"

@@ -101,3 +101,19 @@ def test_very_high_creepage_saturates_at_mu_n():
     ft = np.hypot(rec[k, cp.FX_N], rec[k, cp.FY_N])
     assert ft == pytest.approx(rec[k, cp.MU] * rec[k, cp.NORMAL_FORCE_N], rel=0.02)
     assert rec[k, cp.SLIP_AREA_SHARE] > 0.95
+
+
+def test_equilibrium_with_couple_unbalance_and_brake_torque():
+    """The Newton direction of the first, nearly singular Jacobian gives no descent here; the
+    Levenberg-Marquardt fallback reaches the equilibrium (zero accelerations)."""
+    import numpy as np
+
+    from railmbs.core.scenario import load
+    from railmbs.core.statics import static_equilibrium
+
+    sc = load("ice1-dynamic-unbalance", {"brake_torque_n_m": 1000.0})
+    m = sc.vehicle.compile()
+    x = static_equilibrium(m, m.x0.copy(), **sc.equilibrium)
+    assert np.max(np.abs(m.rhs(0.0, x)[m.n_dof :])) < 1e-6
+    # the brake torque is carried by the two contacts: the spin rate lies below V0 / r0
+    assert x[m.index("wheelset.ry_dot")] != m.x0[m.index("wheelset.ry_dot")]
