@@ -82,6 +82,8 @@ def _mechanism_row(label, over, wear_stability) -> dict[str, Any]:
     }
     for o in a.orders:
         row["orders"][str(o.order)] = {
+            "growth_per_10000_km": o.growth_rate_per_10000_km,
+            "pattern": o.pattern,
             "in_phase_per_10000_km": _rate(o, "in-phase"),
             "anti_phase_per_10000_km": _rate(o, "anti-phase"),
             "largest_per_10000_km": max(o.growth_rate_per_10000_km),
@@ -146,6 +148,16 @@ def _fmt(v, digits=3):
     return f"{v:.{digits}g}"
 
 
+def _cell(o: dict[str, Any]) -> str:
+    """``in-phase / anti-phase`` rates, or the two rates (largest first, ``*``) for mixed
+    left/right patterns of an asymmetric variant."""
+    ip, ap = o["in_phase_per_10000_km"], o["anti_phase_per_10000_km"]
+    if math.isfinite(ip) and math.isfinite(ap):
+        return f"{_fmt(ip)} / {_fmt(ap)}"
+    g = o.get("growth_per_10000_km") or [o["largest_per_10000_km"]]
+    return " / ".join(_fmt(v) for v in g) + " *"
+
+
 def write_report(data: dict[str, Any], out: Path) -> Path:
     lines = ["# Wear stability of the ICE 1 scenarios (frequency domain)", ""]
     lines += [
@@ -153,6 +165,10 @@ def write_report(data: dict[str, Any], out: Path) -> Path:
         "`railmbs reproduce wear-stability`.",
         "",
         "## Mechanisms at 256 km/h (order: in-phase / anti-phase growth)",
+        "",
+        "`*`: the variant is not left/right symmetric; the two rates of its mixed patterns, "
+        "largest first. Unbalances at 264 km/h, order 1 of the linear loop after 73 600 km "
+        "(`amplitude_after_km`, right wheel).",
         "",
         "| variant | mean loss [mm/10^4 km] | "
         + " | ".join(f"order {n}" for n in TABLE_ORDERS)
@@ -163,11 +179,7 @@ def write_report(data: dict[str, Any], out: Path) -> Path:
         if "error" in r:
             lines.append(f"| {r['variant']} | failed: {r['error'][:80]} |")
             continue
-        cells = [
-            f"{_fmt(r['orders'][str(n)]['in_phase_per_10000_km'])} / "
-            f"{_fmt(r['orders'][str(n)]['anti_phase_per_10000_km'])}"
-            for n in TABLE_ORDERS
-        ]
+        cells = [_cell(r["orders"][str(n)]) for n in TABLE_ORDERS]
         u = r["unbalance"]
         lines.append(
             f"| {r['variant']} | {_fmt(r['mean_radius_loss_mm_per_10000_km'])} | "
