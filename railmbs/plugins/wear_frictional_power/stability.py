@@ -43,6 +43,7 @@ Rates are per physical distance: the scenario's time-lapse factor ``c_w`` is not
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -50,7 +51,7 @@ from typing import Any
 import numpy as np
 
 from railmbs.core.contact_patch import ACTIVE, N_FIELDS, NORMAL_FORCE_N, WHEEL_ANGLE_RAD
-from railmbs.core.errors import InputError
+from railmbs.core.errors import InputError, NumericalInstabilityError
 
 #: Metres in 10⁴ km (unit of the reported rates).
 M_PER_10000_KM = 1.0e7
@@ -160,7 +161,23 @@ class ModelWearPlant(WearPlant):
         self._dt_s = float(integ.get("dt_s", 1e-4))
         # steady rolling: equilibrium and settle as a run does
         x = m.x0.copy()
-        x, _ = SlowLoop(scenario, m, None).settle(x)
+        try:
+            x, _ = SlowLoop(scenario, m, None).settle(x)
+        except NumericalInstabilityError as exc:
+            if scenario.equilibrium is None:
+                raise
+            # a start without the static equilibrium: settle twice as long from the initial
+            # state (two-point contacts can defeat Newton's method)
+            warnings.warn(
+                f"wear-stability: scenario '{scenario.name}': {exc}; settling "
+                f"{2 * max(scenario.settle_s, 0.5):g} s from the initial state instead",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+            scenario.equilibrium = None
+            scenario.settle_s = 2 * max(scenario.settle_s, 0.5)
+            m.obs[:] = 0.0
+            x, _ = SlowLoop(scenario, m, None).settle(m.x0.copy())
         omega, sense = self._spin_rate(x)
         self.omega_rad_s = omega
         self.spin_sense = sense
