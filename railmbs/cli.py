@@ -1,6 +1,6 @@
 """The ``railmbs`` command line.
 
-Core commands: ``plugins``, ``run``, ``resume``. Plugins add sub-commands through the
+Core commands: ``plugins``, ``run``, ``resume``, ``sweep``. Plugins add sub-commands through the
 ``railmbs_cli_commands`` hook. Errors meant for users print one line and exit with code 2;
 ``--debug`` shows the traceback.
 """
@@ -111,6 +111,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("resume", help="continue a run from its last finished window")
     _configure_resume(p)
     p.set_defaults(func=_cmd_resume)
+
+    p = sub.add_parser(
+        "sweep", help="parameter sweep or Monte Carlo study of a scenario (Dask or local processes)"
+    )
+    from railmbs.core import sweep
+
+    sweep.configure(p)
+    p.set_defaults(func=sweep.command)
 
     for name, command in sorted(registry().cli_commands.items()):
         p = sub.add_parser(name, help=command.help, description=command.help)

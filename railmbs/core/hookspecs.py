@@ -124,3 +124,29 @@ def railmbs_cli_commands() -> Mapping[str, Any]:
         that adds arguments to an :class:`argparse.ArgumentParser`, and a function that runs
         with the parsed namespace and returns the exit code.
     """
+
+
+@hookspec
+def railmbs_result_metrics() -> Mapping[str, Any]:
+    """Functions that read figures from a result file (summaries of sweeps and studies).
+
+    Returns
+    -------
+    Mapping[str, callable]
+        ``name -> metrics(result) -> dict``: ``result`` a :class:`railmbs.core.results.Result`,
+        the dict maps metric names (with their unit, e.g. ``"wheel_right.mean_radius_loss_mm"``)
+        to numbers or lists of numbers; an empty dict where the result holds nothing the
+        function knows.
+    """
+
+
+@hookspec
+def railmbs_studies() -> Mapping[str, Any]:
+    """Built-in studies that ``railmbs sweep NAME`` runs.
+
+    Returns
+    -------
+    Mapping[str, path or mapping]
+        ``name -> study file (TOML path)`` or the parsed tables of one
+        (:mod:`railmbs.core.sweep`).
+    """

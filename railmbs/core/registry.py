@@ -31,6 +31,8 @@ KINDS: dict[str, str] = {
     "wear_laws": "railmbs_wear_laws",
     "scenarios": "railmbs_scenarios",
     "cli_commands": "railmbs_cli_commands",
+    "result_metrics": "railmbs_result_metrics",
+    "studies": "railmbs_studies",
 }
 
 _lock = threading.Lock()
@@ -134,7 +136,8 @@ class Registry:
     """The merged view of every plugin's contributions.
 
     Attributes ``profiles``, ``body_types``, ``force_elements``, ``contact_models``,
-    ``wear_laws``, ``scenarios`` and ``cli_commands`` are read-only mappings ``name -> object``.
+    ``wear_laws``, ``scenarios``, ``cli_commands``, ``result_metrics`` and ``studies`` are
+    read-only mappings ``name -> object``.
     """
 
     def __init__(self, pm: pluggy.PluginManager):
@@ -190,6 +193,8 @@ class Registry:
     wear_laws: Mapping[str, Any]
     scenarios: Mapping[str, Any]
     cli_commands: Mapping[str, Any]
+    result_metrics: Mapping[str, Any]
+    studies: Mapping[str, Any]
 
     def owner(self, kind: str, name: str) -> str:
         """Name of the plugin that contributed ``name`` of ``kind``."""

@@ -22,6 +22,14 @@ def railmbs_scenarios():
 
 
 @hookimpl
+def railmbs_studies():
+    from pathlib import Path
+
+    here = Path(__file__).parent / "studies"
+    return {p.stem: p for p in sorted(here.glob("*.toml"))}
+
+
+@hookimpl
 def railmbs_cli_commands():
     from railmbs.plugins.studies_ice1 import reproduce
 

@@ -38,6 +38,13 @@ def railmbs_observers():
 
 
 @hookimpl
+def railmbs_result_metrics():
+    from railmbs.plugins.wear_frictional_power.report import result_metrics
+
+    return {"wheel_wear": result_metrics}
+
+
+@hookimpl
 def railmbs_cli_commands():
     from railmbs.plugins.wear_frictional_power import cli, report, stability_cli
 

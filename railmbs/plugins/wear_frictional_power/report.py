@@ -193,3 +193,36 @@ def run(args: argparse.Namespace) -> int:
     for p in rep["plots"]:
         print(f"  plot: {p}")
     return 0
+
+
+def result_metrics(result) -> dict[str, Any]:
+    """Per-wheel wear figures of a result for sweep summaries (``railmbs_result_metrics``).
+
+    ``<wheel>.mean_radius_loss_mm``, ``.peak_to_peak_mm``, ``.dominant_order``,
+    ``.order_amplitudes_mm`` (orders 1..20, last window), ``.equivalent_distance_km``, and for
+    the largest initial order ``.initial_order`` and ``.initial_order_growth_per_10000_km``
+    (``ln(a_end / a_0)`` per 10^4 km equivalent distance).
+    """
+    out: dict[str, Any] = {}
+    for wheel, map_name in wheel_maps(result).items():
+        rep = wheel_report(result, wheel, map_name)
+        h = rep["history"]
+        out[f"{wheel}.mean_radius_loss_mm"] = rep["mean_radius_loss_mm"]
+        out[f"{wheel}.peak_to_peak_mm"] = rep["peak_to_peak_mm"]
+        out[f"{wheel}.dominant_order"] = rep["dominant_order"]
+        out[f"{wheel}.order_amplitudes_mm"] = h["order_amplitudes_mm"][-1]
+        out[f"{wheel}.equivalent_distance_km"] = rep["equivalent_distance_km"]
+        if rep["equivalent_distance_km"] > 0:
+            out[f"{wheel}.mean_radius_loss_mm_per_10000_km"] = (
+                rep["mean_radius_loss_mm"] / rep["equivalent_distance_km"] * 1e4
+            )
+        a0 = np.array(h["order_amplitudes_mm"][0])
+        dist = h["equivalent_distance_km"][-1]
+        if a0.size and a0.max() > 1e-6 and dist > 0:
+            n0 = int(np.argmax(a0)) + 1
+            a1 = h["order_amplitudes_mm"][-1][n0 - 1]
+            out[f"{wheel}.initial_order"] = n0
+            out[f"{wheel}.initial_order_growth_per_10000_km"] = float(
+                np.log(a1 / a0[n0 - 1]) / dist * 1e4
+            )
+    return out
