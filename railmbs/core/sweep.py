@@ -434,8 +434,8 @@ def _client(workers: int, scheduler: str | None):
     if scheduler:
         try:
             if Path(scheduler).exists():
-                return Client(scheduler_file=scheduler, timeout="10s"), None
-            return Client(scheduler, timeout="10s"), None
+                return Client(scheduler_file=scheduler, timeout="5s"), None
+            return Client(scheduler, timeout="5s"), None
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(
                 f"sweep: field '--scheduler': cannot reach scheduler '{scheduler}': {exc}"
