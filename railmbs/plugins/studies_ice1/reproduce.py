@@ -345,6 +345,12 @@ def configure(parser) -> None:
         "default both",
     )
     parser.add_argument(
+        "--scheduler",
+        default=None,
+        help="run the tasks on an existing Dask scheduler (address or scheduler file); with "
+        "--jobs > 1 and dask installed a local Dask cluster is used",
+    )
+    parser.add_argument(
         "--speeds-km-h",
         default=None,
         help="wear-stability: speeds of the maps 'A:B:S' [km/h] (default 100:300:10)",
@@ -388,7 +394,21 @@ def run(args) -> int:
         status = "failed: " + str(exc)[:200] if exc else f"done in {data['wall_s']:.1f} s"
         print(f"{task.name}: {status}", file=sys.stderr, flush=True)
 
-    results = run_all(tasks, jobs=args.jobs, progress=progress)
+    scheduler = getattr(args, "scheduler", None)
+    from railmbs.core.sweep import _client, dask_available
+
+    if scheduler or (args.jobs > 1 and dask_available()):
+        # the sweep's engine: a LocalCluster of --jobs workers, or an existing scheduler
+        client, cluster = _client(args.jobs, scheduler)
+        try:
+            executor = client.get_executor(pure=False, retries=2)
+            results = run_all(tasks, executor=executor, progress=progress)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    else:
+        results = run_all(tasks, jobs=args.jobs, progress=progress)
     path = write_report(results, Path(args.output))
     print(f"report: {path}")
     failed = [k for k, v in results.items() if "error" in v]
