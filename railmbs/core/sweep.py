@@ -509,6 +509,17 @@ def run_study(
         raise InputError(f"sweep: field '--workers' must be >= 1, got {workers}")
     pending = [t for t in tasks if t.id not in existing]
     skipped = len(tasks) - len(pending)
+    if engine is None:
+        engine = "dask" if (dask_available() or scheduler) else "processes"
+    if scheduler and engine != "dask":
+        raise InputError("sweep: field '--scheduler' needs dask (pip install 'railmbs[sweep]')")
+    if engine == "dask" and not dask_available():
+        raise InputError("sweep: dask is not installed (pip install 'railmbs[sweep]')")
+    if engine not in ("dask", "processes", "inline"):
+        raise InputError(f"sweep: unknown engine '{engine}'; valid: dask, processes, inline")
+    client = cluster = None
+    if pending and engine == "dask":  # connect first: an unreachable scheduler starts nothing
+        client, cluster = _client(workers, scheduler)
     out.mkdir(parents=True, exist_ok=True)
     (out / "study.json").write_text(
         json.dumps(
@@ -523,12 +534,6 @@ def run_study(
         ),
         encoding="utf-8",
     )
-    if engine is None:
-        engine = "dask" if (dask_available() or scheduler) else "processes"
-    if scheduler and engine != "dask":
-        raise InputError("sweep: field '--scheduler' needs dask (pip install 'railmbs[sweep]')")
-    if engine == "dask" and not dask_available():
-        raise InputError("sweep: dask is not installed (pip install 'railmbs[sweep]')")
     rows: dict[str, dict[str, Any]] = {}
     dashboard = None
     state = {"done": 0, "failed": 0}
@@ -551,7 +556,6 @@ def run_study(
         if engine == "dask":
             from distributed import as_completed
 
-            client, cluster = _client(workers, scheduler)
             try:
                 dashboard = getattr(client, "dashboard_link", None) if cluster else None
                 if progress and dashboard:
@@ -592,8 +596,6 @@ def run_study(
         elif engine == "inline":
             for t in pending:
                 report(run_task(t, study, str(out.resolve())))
-        else:
-            raise InputError(f"sweep: unknown engine '{engine}'; valid: dask, processes, inline")
     all_rows = []
     for t in tasks:
         path = rows_dir / f"{t.id}.json"

@@ -197,7 +197,7 @@ def test_unreachable_scheduler_starts_nothing(tmp_path):
     study = parse_study(GRID, "demo4")
     with pytest.raises(InputError, match="cannot reach scheduler"):
         run_study(study, tmp_path / "o", scheduler="tcp://127.0.0.1:1", engine="dask")
-    assert not list((tmp_path / "o").glob("rows/*.json"))
+    assert not (tmp_path / "o").exists()
 
 
 def test_builtin_study_is_the_papers_grid():
