@@ -24,7 +24,11 @@ Crash safety (write, then rename): every change of the file is made on a copy
 (``<file>.partial``) that replaces the file only once it is complete, flushed and synced
 (``os.replace``, atomic on POSIX and Windows). A run killed at any moment, also in the middle
 of an HDF5 write, leaves the last complete file; a stale ``.partial`` is ignored and replaced.
-The copy costs one file copy per window (about 10 ms for the 10 MB of the default run).
+Finished windows are committed in batches (at most every ``flush_interval_s``, default 2 s of
+wall time, and always at the end, on Ctrl-C and before an error is raised), so the copy costs
+one file copy per batch instead of one per window, whose cost grows with the file (quadratic
+in the number of windows). A kill loses at most the windows of the last interval, which
+``resume`` computes again, bit for bit.
 """
 
 from __future__ import annotations
@@ -97,8 +101,13 @@ class ResultWriter:
     interrupted run leaves a complete, readable file with every finished window.
     """
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, flush_interval_s: float | None = None):
         self.path = Path(path)
+        if flush_interval_s is None:
+            flush_interval_s = float(os.environ.get("RAILMBS_FLUSH_INTERVAL_S", "2.0"))
+        self.flush_interval_s = float(flush_interval_s)
+        self._pending: list[dict[str, Any]] = []
+        self._last_flush = time.monotonic()
 
     # ------------------------------------------------------------------ creation
     def create(
@@ -160,35 +169,78 @@ class ResultWriter:
         observers: Mapping[str, np.ndarray],
         diagnostics: Mapping[str, float],
     ) -> None:
-        """Append window ``index`` and mark it complete (atomically)."""
+        """Queue window ``index``; committed atomically with its batch (:meth:`flush`)."""
+        self._pending.append(
+            {
+                "index": index,
+                "t_end_s": float(t_end_s),
+                "state": np.array(state, dtype=float),
+                "next_step_s": float(next_step_s),
+                "steps": int(steps),
+                "wall_s": float(wall_s),
+                "out_t": np.array(out_t, dtype=float),
+                "out_x": np.array(out_x, dtype=float),
+                "slow": {k: np.array(v) for k, v in slow.items()},
+                "observers": {k: np.array(v) for k, v in observers.items()},
+                "diagnostics": dict(diagnostics),
+            }
+        )
+        if time.monotonic() - self._last_flush >= self.flush_interval_s:
+            self.flush()
+
+    def flush(self) -> None:
+        """Commit the queued windows in one atomic replacement of the file."""
+        if not self._pending:
+            return
+        pending, self._pending = self._pending, []
         with atomic_h5(self.path, "a") as f:
-            w = f["windows"]
-            if int(w.attrs["complete"]) != index:
-                raise InputError(
-                    f"result file '{self.path}': expected window {int(w.attrs['complete'])}, got {index}"
-                )
-            _append(w, "t_end_s", np.array(t_end_s), index)
-            _append(w, "state", state, index)
-            _append(w, "next_step_s", np.array(next_step_s), index)
-            _append(w, "steps", np.array(float(steps)), index)
-            _append(w, "wall_s", np.array(wall_s), index)
-            for name, arr in slow.items():
-                _append(f["slow"], name, arr, index + 1)
-            for name, arr in observers.items():
-                _append(f["observers"], name, arr, index)
-            for name, val in diagnostics.items():
-                _append(f["diagnostics"], name, np.array(float(val)), index)
-            ts = f["timeseries"]
-            n0 = int(ts.attrs.get("n_complete", 0))
-            if len(out_t):
-                # skip the first output of a window when it repeats the previous window's last
-                start = 1 if n0 > 0 and "t_s" in ts and ts["t_s"][n0 - 1] == out_t[0] else 0
-                for k in range(start, len(out_t)):
-                    _append(ts, "t_s", np.array(out_t[k]), n0)
-                    _append(ts, "x", out_x[k], n0)
-                    n0 += 1
-            ts.attrs["n_complete"] = n0
-            w.attrs["complete"] = index + 1
+            for rec in pending:
+                self._write_window(f, **rec)
+        self._last_flush = time.monotonic()
+
+    def _write_window(
+        self,
+        f,
+        index,
+        *,
+        t_end_s,
+        state,
+        next_step_s,
+        steps,
+        wall_s,
+        out_t,
+        out_x,
+        slow,
+        observers,
+        diagnostics,
+    ) -> None:
+        w = f["windows"]
+        if int(w.attrs["complete"]) != index:
+            raise InputError(
+                f"result file '{self.path}': expected window {int(w.attrs['complete'])}, got {index}"
+            )
+        _append(w, "t_end_s", np.array(t_end_s), index)
+        _append(w, "state", state, index)
+        _append(w, "next_step_s", np.array(next_step_s), index)
+        _append(w, "steps", np.array(float(steps)), index)
+        _append(w, "wall_s", np.array(wall_s), index)
+        for name, arr in slow.items():
+            _append(f["slow"], name, arr, index + 1)
+        for name, arr in observers.items():
+            _append(f["observers"], name, arr, index)
+        for name, val in diagnostics.items():
+            _append(f["diagnostics"], name, np.array(float(val)), index)
+        ts = f["timeseries"]
+        n0 = int(ts.attrs.get("n_complete", 0))
+        if len(out_t):
+            # skip the first output of a window when it repeats the previous window's last
+            start = 1 if n0 > 0 and "t_s" in ts and ts["t_s"][n0 - 1] == out_t[0] else 0
+            for k in range(start, len(out_t)):
+                _append(ts, "t_s", np.array(out_t[k]), n0)
+                _append(ts, "x", out_x[k], n0)
+                n0 += 1
+        ts.attrs["n_complete"] = n0
+        w.attrs["complete"] = index + 1
 
     def write_settled(self, state: np.ndarray, next_step_s: float) -> None:
         """Store the state after the settle phase (so that resume need not settle again)."""

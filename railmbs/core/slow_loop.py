@@ -149,6 +149,8 @@ class SlowLoop:
                     break
             return state
         finally:
+            if self.writer is not None:
+                self.writer.flush()  # every finished window is on disk before we return/raise
             if previous is not None:
                 signal.signal(signal.SIGINT, previous)
 

@@ -137,3 +137,40 @@ def test_result_missing_a_group_names_it(reference, tmp_path):
         del f["slow"]
     with pytest.raises(InputError, match=r"'/slow' is missing"):
         Result(path)
+
+
+def test_windows_are_committed_in_batches(tmp_path):
+    """Queued windows reach the file only with their batch; a flush commits all of them."""
+    from railmbs.core.results import ResultWriter
+
+    path = tmp_path / "batch.h5"
+    w = ResultWriter(path, flush_interval_s=3600.0)
+    w.create(
+        scenario={"name": "x"},
+        model={},
+        plugins={},
+        integrator={"method": "rk4", "dt_s": 1e-3},
+        window_s=0.1,
+        n_windows=3,
+        state_names=["a", "a_dot"],
+        slow0={"s": np.zeros(2)},
+    )
+    for k in range(3):
+        w.write_window(
+            k,
+            t_end_s=0.1 * (k + 1),
+            state=np.array([k, 0.0]),
+            next_step_s=0.0,
+            steps=100,
+            wall_s=0.01,
+            out_t=np.zeros(0),
+            out_x=np.zeros((0, 2)),
+            slow={"s": np.full(2, float(k))},
+            observers={},
+            diagnostics={"d": float(k)},
+        )
+    assert Result(path).n_windows == 0  # a kill now loses the queued windows, nothing else
+    w.flush()
+    res = Result(path)
+    assert res.n_windows == 3
+    assert res.slow("s")[-1].tolist() == [2.0, 2.0]

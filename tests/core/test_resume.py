@@ -29,7 +29,8 @@ def _complete(path) -> int:
 
 
 def test_killed_run_resumes_bit_exact(tmp_path):
-    env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE"}
+    # commit every window (no batching), so that the kill falls between committed windows
+    env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE", "RAILMBS_FLUSH_INTERVAL_S": "0"}
     scen = tmp_path / "scenario.toml"
     scen.write_text(SCENARIO)
     ref = tmp_path / "ref.h5"
