@@ -690,8 +690,10 @@ def _numeric_metrics(rows: Sequence[Mapping[str, Any]]) -> list[str]:
                 continue
             if isinstance(v, (int, float)) and not isinstance(v, bool):
                 keys.append(k)
-    prefer = [k for k in keys if "mean_radius_loss" in k or "growth" in k]
-    return (prefer or keys)[:4]
+    # rates first (comparable between runs of different distances), then the raw figures
+    rates = [k for k in keys if "per_10000_km" in k]
+    raw = [k for k in keys if "mean_radius_loss" in k and k not in rates]
+    return (rates + raw or keys)[:4]
 
 
 def plot_sweep(study: Study, rows: Sequence[Mapping[str, Any]], path: Path) -> Path | None:
@@ -710,7 +712,17 @@ def plot_sweep(study: Study, rows: Sequence[Mapping[str, Any]], path: Path) -> P
     group = varied[1] if len(varied) > 1 else None
     fig, axes = plt.subplots(1, len(metrics), figsize=(4.2 * len(metrics), 3.6), squeeze=False)
     for ax, m in zip(axes[0], metrics):
-        keys = sorted({r["parameters"].get(group) for r in ok}, key=str) if group else [None]
+        keys = (
+            sorted(
+                {r["parameters"].get(group) for r in ok},
+                key=lambda v: (
+                    not isinstance(v, (int, float)),
+                    v if isinstance(v, (int, float)) else str(v),
+                ),
+            )
+            if group
+            else [None]
+        )
         for g in keys:
             sel = [r for r in ok if group is None or r["parameters"].get(group) == g]
             pts = sorted(
