@@ -94,6 +94,10 @@ def atomic_h5(path: Path, mode: str) -> Iterator[h5py.File]:
         raise
 
 
+#: What h5py raises on a damaged file (RuntimeError: e.g. a wrong B-tree signature).
+_H5_ERRORS = (OSError, KeyError, ValueError, TypeError, RuntimeError)
+
+
 class ResultWriter:
     """Writes one run into an HDF5 file, one finished window at a time.
 
@@ -289,7 +293,7 @@ class Result:
                 )
         except InputError:
             raise
-        except (OSError, KeyError, ValueError, TypeError) as exc:
+        except _H5_ERRORS as exc:
             kind = "truncated or corrupted" if self.path.stat().st_size else "empty"
             raise InputError(
                 f"result file '{self.path}' is not a readable railmbs result ({kind}: "
@@ -308,8 +312,22 @@ class Result:
     def model(self) -> dict[str, Any]:
         return json.loads(self.meta["model"])
 
+    @contextlib.contextmanager
+    def _open(self, what: str) -> Iterator[h5py.File]:
+        """The file for reading; damage found while reading ``what`` is one InputError."""
+        try:
+            with h5py.File(self.path, "r") as f:
+                yield f
+        except InputError:
+            raise
+        except _H5_ERRORS as exc:
+            raise InputError(
+                f"result file '{self.path}': '{what}' is not readable (truncated or corrupted: "
+                f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+            ) from None
+
     def _read(self, group: str, name: str, rows: int) -> np.ndarray:
-        with h5py.File(self.path, "r") as f:
+        with self._open(f"{group}/{name}") as f:
             if name not in f[group]:
                 raise InputError(f"result file '{self.path}': no dataset '{group}/{name}'")
             return f[group][name][:rows]
@@ -319,21 +337,21 @@ class Result:
         return self._read("slow", name, self.n_windows + 1)
 
     def slow_names(self) -> list[str]:
-        with h5py.File(self.path, "r") as f:
+        with self._open("slow") as f:
             return list(f["slow"].keys())
 
     def observer(self, name: str) -> np.ndarray:
         return self._read("observers", name, self.n_windows)
 
     def diagnostics(self) -> dict[str, np.ndarray]:
-        with h5py.File(self.path, "r") as f:
+        with self._open("diagnostics") as f:
             return {k: f["diagnostics"][k][: self.n_windows] for k in f["diagnostics"]}
 
     def window(self, name: str) -> np.ndarray:
         return self._read("windows", name, self.n_windows)
 
     def timeseries(self) -> tuple[np.ndarray, np.ndarray]:
-        with h5py.File(self.path, "r") as f:
+        with self._open("timeseries") as f:
             n = int(f["timeseries"].attrs.get("n_complete", 0))
             if n == 0:
                 return np.zeros(0), np.zeros((0, len(self.state_names)))

@@ -24,7 +24,7 @@ from typing import Any
 
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import SlowProcess
-from railmbs.core.textfile import read_text
+from railmbs.core.textfile import read_toml
 from railmbs.core.vehicle import Vehicle
 
 if sys.version_info >= (3, 11):
@@ -225,12 +225,7 @@ def load(name_or_file: str, overrides: Mapping[str, Any] | None = None) -> Scena
     overrides = dict(overrides or {})
     path = Path(name_or_file)
     if path.suffix.lower() == ".toml" or path.exists():
-        if not path.exists():
-            raise InputError(f"scenario file '{path}' does not exist")
-        try:
-            data = tomllib.loads(read_text(path, "scenario file"))
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"scenario file '{path}': {exc}") from None
+        data = read_toml(path, "scenario file")
         allowed = {"scenario", "parameters", "run"}
         for key in data:
             if key not in allowed:

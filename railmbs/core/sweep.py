@@ -59,10 +59,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import tomllib
 
 from railmbs.core.errors import InputError, RailmbsError
-from railmbs.core.textfile import read_text
+from railmbs.core.textfile import read_toml
 
 #: Keys of the study file's tables.
 STUDY_KEYS = {"name", "scenario", "windows", "distance_km", "retries"}
@@ -178,10 +177,7 @@ def _factory_parameters(scenario: str, where: str) -> set[str] | None:
     if path.suffix.lower() == ".toml" or path.exists():
         if not path.exists():
             raise InputError(f"{where}: field 'scenario': file '{path}' does not exist")
-        try:
-            data = tomllib.loads(read_text(path, "scenario file"))
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"{where}: scenario file '{path}': {exc}") from None
+        data = read_toml(path, f"{where}: scenario file")
         name = str(data.get("scenario", ""))
         file_params = set(data.get("parameters", {}))
     factories = registry().scenarios
@@ -320,13 +316,7 @@ def load_study(name_or_file: str) -> Study:
 
     path = Path(name_or_file)
     if path.suffix.lower() == ".toml" or path.exists():
-        if not path.exists():
-            raise InputError(f"study file '{path}' does not exist")
-        try:
-            data = tomllib.loads(read_text(path, "study file"))
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"study file '{path}': {exc}") from None
-        return parse_study(data, str(path))
+        return parse_study(read_toml(path, "study file"), str(path))
     studies = registry().studies
     if name_or_file not in studies:
         raise InputError(
@@ -335,7 +325,7 @@ def load_study(name_or_file: str) -> Study:
         )
     data = studies[name_or_file]
     if isinstance(data, (str, Path)):
-        return parse_study(tomllib.loads(read_text(Path(data), "study file")), str(data))
+        return parse_study(read_toml(data, "study file"), str(data))
     return parse_study(data, name_or_file)
 
 

@@ -40,3 +40,13 @@ def read_text(path: str | Path, what: str = "file") -> str:
             f"{what} '{p}': line {line}, column {col}: byte 0x{raw[exc.start]:02x} is not "
             "UTF-8 text"
         ) from None
+
+
+def read_toml(path: str | Path, what: str = "file") -> dict:
+    """The tables of the TOML file ``path``; :class:`InputError` naming the file on any error."""
+    import tomllib
+
+    try:
+        return tomllib.loads(read_text(path, what))
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{what} '{Path(path)}': {exc}") from None
