@@ -2,7 +2,8 @@
 
 ``railmbs reproduce wear-stability [-o DIR] [--speeds-km-h A:B:S] [--orders A:B]
 [--no-time-domain]`` writes ``DIR/wear_stability.md``, ``DIR/wear_stability.json`` and the
-figures ``DIR/wear_stability_map_{free,paper}.png``, ``DIR/wear_stability_orders.png``:
+figures ``DIR/wear_stability_map_{free,paper}.png``, ``DIR/wear_stability_orders.png``,
+``DIR/wear_stability_validation.png``:
 
 1. the stability maps (speed x order) of the free-rolling model and of the calibrated set;
 2. the growth of orders 1, 2, 3, 5 (both patterns) and the steady mean wear at 256 km/h for
@@ -142,6 +143,47 @@ def time_domain_checks(progress=None) -> list[dict[str, Any]]:
     return rows
 
 
+def plot_validation(data: dict[str, Any], path: Path) -> Path | None:
+    """Frequency-domain growth over the order at 256 km/h (in phase) with the time-domain
+    rates of the initial orders, both model sets."""
+    if not data.get("time_domain"):
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for tag, color in (("free", "C0"), ("paper", "C3")):
+        rows = data["maps"][tag].get("at_256_km_h") or []
+        n = [o["order"] for o in rows if o["order"] <= 12]
+        g = [
+            dict(zip(o["pattern"], o["growth_rate_per_10000_km"])).get("in-phase", float("nan"))
+            for o in rows
+            if o["order"] <= 12
+        ]
+        ax.plot(n, g, "-", color=color, label=f"frequency domain, {tag} (in phase)")
+        td = [r for r in data["time_domain"] if ("paper" in r["scenario"]) == (tag == "paper")]
+        ax.plot(
+            [r["order"] for r in td],
+            [r["time_domain_per_10000_km"] for r in td],
+            "o",
+            color=color,
+            mfc="none",
+            ms=8,
+            label=f"time domain, {tag} (c_w = 1e5)",
+        )
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("out-of-roundness order n [-]")
+    ax.set_ylabel("growth rate [1/(10⁴ km)]")
+    ax.set_title("ICE 1 at 256 km/h: frequency domain against the time-domain wear loop")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
 def _fmt(v, digits=3):
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "–"
@@ -247,6 +289,7 @@ def run_wear_stability_study(args) -> int:
     data["mechanisms"] = mechanism_scan(progress)
     if not getattr(args, "no_time_domain", False):
         data["time_domain"] = time_domain_checks(progress)
+    plot_validation(data, out / "wear_stability_validation.png")
     (out / "wear_stability.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
     path = write_report(data, out)
     print(f"report: {path}")
