@@ -236,3 +236,52 @@ def test_ice1_against_time_domain(name, order, windows, tmp_path):
     assert abs(rate) >= 0.02
     assert np.sign(td) == np.sign(rate)
     assert td == pytest.approx(rate, rel=0.25)
+
+
+def test_cli_json_and_plot(tmp_path):
+    """``railmbs wear-stability`` prints the documented JSON as its last line and the plots."""
+    import json
+    import subprocess
+    import sys
+
+    plot = tmp_path / "ws.png"
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "railmbs.cli",
+            "wear-stability",
+            "ice1-oor3",
+            "--orders",
+            "2:3",
+            "--speeds-km-h",
+            "240:256:16",
+            "--json",
+            "--quiet",
+            "--plot",
+            str(plot),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout.strip().splitlines()[-1])
+    assert data["speeds_km_h"] == [240.0, 256.0]
+    assert len(data["orders"]) == 4
+    for o in data["orders"]:
+        assert set(o) >= {
+            "order",
+            "speed_km_h",
+            "growth_rate_per_10000_km",
+            "drift_rad_per_10000_km",
+            "pattern",
+            "transfer_to_2n",
+        }
+        assert len(o["growth_rate_per_10000_km"]) == 2
+    assert plot.exists() and (tmp_path / "ws_map.png").exists()
+    bad = subprocess.run(
+        [sys.executable, "-m", "railmbs.cli", "wear-stability", "ice1-oor3", "--orders", "0:3"],
+        capture_output=True,
+        text=True,
+    )
+    assert bad.returncode == 2 and "orders" in bad.stderr and "Traceback" not in bad.stderr
