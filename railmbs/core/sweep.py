@@ -7,6 +7,7 @@ run is::
     name = "speed-scan"             # optional (default: the file's stem)
     scenario = "ice1-oor3"          # registered name or scenario TOML file
     windows = 4                     # or: distance_km = 2000.0 (equivalent distance per run)
+    collect = ["wheel_right.*"]     # optional: metric names or glob patterns (default: all)
 
     [parameters]                    # fixed overrides of the base scenario
     c_w = 1.0e5
@@ -45,6 +46,7 @@ wear plugin's per-wheel mean radius loss, order amplitudes and growth rate).
 from __future__ import annotations
 
 import csv
+import fnmatch
 import hashlib
 import inspect
 import itertools
@@ -64,7 +66,7 @@ from railmbs.core.errors import InputError, RailmbsError
 from railmbs.core.textfile import read_toml
 
 #: Keys of the study file's tables.
-STUDY_KEYS = {"name", "scenario", "windows", "distance_km", "retries"}
+STUDY_KEYS = {"name", "scenario", "windows", "distance_km", "retries", "collect"}
 TABLES = {"study", "parameters", "grid", "list", "monte_carlo"}
 DISTRIBUTIONS = ("uniform", "normal", "loguniform", "choice")
 
@@ -94,6 +96,8 @@ class Study:
         Equivalent distance per run [km].
     retries : int
         Dask retries of a task (worker loss).
+    collect : list of str
+        Metric names or glob patterns kept in the rows (empty: every metric).
     source : str
         Where the study came from (file path or built-in name), for messages.
     """
@@ -109,6 +113,7 @@ class Study:
     windows: int | None = None
     distance_km: float | None = None
     retries: int = 2
+    collect: list[str] = field(default_factory=list)
     source: str = ""
 
     def varied(self) -> list[str]:
@@ -231,6 +236,13 @@ def parse_study(data: Mapping[str, Any], source: str) -> Study:
             raise InputError(f"{where}: field 'study.distance_km' must be > 0, got {d!r}")
         study.distance_km = float(d)
     study.retries = int(head.get("retries", 2))
+    collect = head.get("collect", [])
+    if not isinstance(collect, list) or not all(isinstance(c, str) and c for c in collect):
+        raise InputError(
+            f"{where}: field 'study.collect' must be a list of metric names or glob patterns, "
+            f"got {collect!r}"
+        )
+    study.collect = list(collect)
     for key, vals in dict(data.get("grid", {})).items():
         study.grid[key] = _values(where, f"grid.{key}", vals)
     zipped = dict(data.get("list", {}))
@@ -398,7 +410,19 @@ def run_task(
         else:
             execute(scen, result, windows=windows, overwrite=True)
             row["how"] = "run"
-        row.update(collect_metrics(result))
+        metrics = collect_metrics(result)
+        if study.collect:
+            keep = {k for k in metrics if any(fnmatch.fnmatchcase(k, c) for c in study.collect)}
+            unmatched = [
+                c for c in study.collect if not any(fnmatch.fnmatchcase(k, c) for k in metrics)
+            ]
+            if unmatched:
+                raise InputError(
+                    f"study '{study.source}': field 'study.collect': no metric matches "
+                    f"'{unmatched[0]}'; metrics: {', '.join(sorted(metrics))}"
+                )
+            metrics = {k: v for k, v in metrics.items() if k in keep}
+        row.update(metrics)
         row["status"] = "ok"
     except RailmbsError as exc:
         row["status"] = "failed"

@@ -213,3 +213,21 @@ def test_study_file_errors_name_the_file(tmp_path):
     with pytest.raises(InputError, match="broken.toml"):
         load_study(str(p))
     assert isinstance(Path(p), Path)
+
+
+def test_collect_selects_metrics(tmp_path):
+    data = {
+        "study": {
+            "scenario": "demo-wheel-wear",
+            "windows": 1,
+            "collect": ["*.mean_radius_loss_mm", "wheel.dominant_order"],
+        },
+        "grid": {"oor_order": [2]},
+    }
+    study = parse_study(data, "collect")
+    row = run_task(study.tasks()[0], study, str(tmp_path))
+    metrics = set(row) - {"id", "parameters", "how", "status", "wall_s"}
+    assert metrics == {"wheel.mean_radius_loss_mm", "wheel.dominant_order"}
+    bad = parse_study({**data, "study": {**data["study"], "collect": ["nothing.*"]}}, "c2")
+    row = run_task(bad.tasks()[0], bad, str(tmp_path / "b"))
+    assert row["status"] == "failed" and "nothing.*" in row["error"]
