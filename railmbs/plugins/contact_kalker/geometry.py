@@ -348,7 +348,10 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
     cand = np.empty((MAX_CANDIDATES, _N_RES))
     res = np.empty(_N_RES)
     n_cand = 0
-    iw, ir = _section(yw_lo, wb, wc, rb, rc, geo, dr, 0.0, -1, -1, _GRID_TOL_M, res)
+    # np.int64, not literal -1: numba would compile a second specialisation for a literal
+    iw, ir = _section(
+        yw_lo, wb, wc, rb, rc, geo, dr, 0.0, np.int64(-1), np.int64(-1), _GRID_TOL_M, res
+    )
     y1 = yw_lo
     f1 = res[_DG]
     y0 = y1

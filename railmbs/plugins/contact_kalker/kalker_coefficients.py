@@ -108,21 +108,15 @@ def kalker_c_nb(a_over_b: float, nu: float) -> tuple[float, float, float]:
     l0 = (nu - 0.25) * (nu - 0.5) / 0.125
     l1 = nu * (nu - 0.5) / -0.0625
     l2 = nu * (nu - 0.25) / 0.125
-    c11 = 1.0 / (
-        l0 * math.exp(-_interp_ln(t, 0, 0))
-        + l1 * math.exp(-_interp_ln(t, 0, 1))
-        + l2 * math.exp(-_interp_ln(t, 0, 2))
-    )
-    c22 = 1.0 / (
-        l0 * math.exp(-_interp_ln(t, 1, 0))
-        + l1 * math.exp(-_interp_ln(t, 1, 1))
-        + l2 * math.exp(-_interp_ln(t, 1, 2))
-    )
-    c23 = 1.0 / (
-        l0 * math.exp(-_interp_ln(t, 2, 0))
-        + l1 * math.exp(-_interp_ln(t, 2, 1))
-        + l2 * math.exp(-_interp_ln(t, 2, 2))
-    )
+    # loop indices, not literal arguments: numba compiles a specialisation per literal value
+    lag = (l0, l1, l2)
+    c = [0.0, 0.0, 0.0]
+    for k in range(3):
+        s = 0.0
+        for n in range(3):
+            s += lag[n] * math.exp(-_interp_ln(t, k, n))
+        c[k] = 1.0 / s
+    c11, c22, c23 = c[0], c[1], c[2]
     return c11, c22, c23
 
 
