@@ -34,6 +34,9 @@ import numpy as np
 from railmbs.core.errors import InputError, require_finite
 from railmbs.core.interfaces import Profile
 
+#: Measured head tilt [rad] below which a rail profile counts as drawn upright (1:200).
+TILT_NOISE_RAD = 5.0e-3
+
 
 class RailTiltWarning(UserWarning):
     """A rail profile drawn in the inclined position is inclined again by the pair."""
@@ -152,7 +155,9 @@ class WheelRailPair:
             tilt = head_tilt_rad(self.rail)
         except Exception:  # a profile without a recognisable head: nothing to compare
             return
-        if tilt > 0.5 * self.inclination_rad:
+        # a profile drawn inclined is tilted by 1:80 or more; below 1:200 the measured tilt is
+        # the head's own asymmetry and round-off (not a cant applied twice)
+        if tilt > max(0.5 * self.inclination_rad, TILT_NOISE_RAD):
             src = getattr(self.rail, "source", "") or getattr(self.rail, "name", "rail")
             warnings.warn(
                 f"rail profile '{src}': its head axis is already tilted by {tilt:.4f} rad "
