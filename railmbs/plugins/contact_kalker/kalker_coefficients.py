@@ -110,13 +110,17 @@ def kalker_c_nb(a_over_b: float, nu: float) -> tuple[float, float, float]:
     l2 = nu * (nu - 0.25) / 0.125
     # loop indices, not literal arguments: numba compiles a specialisation per literal value
     lag = (l0, l1, l2)
-    c = [0.0, 0.0, 0.0]
+    c11 = c22 = c23 = 0.0
     for k in range(3):
         s = 0.0
         for n in range(3):
             s += lag[n] * math.exp(-_interp_ln(t, k, n))
-        c[k] = 1.0 / s
-    c11, c22, c23 = c[0], c[1], c[2]
+        if k == 0:
+            c11 = 1.0 / s
+        elif k == 1:
+            c22 = 1.0 / s
+        else:
+            c23 = 1.0 / s
     return c11, c22, c23
 
 
