@@ -307,6 +307,22 @@ class CompiledModel:
         self.kernels.evaluate(float(t_s), x, xd, *self._args)
         return xd
 
+    def observe(
+        self, t_s: float, dt_s: float, x: np.ndarray, out: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Run every observer once, as after an accepted step ``dt_s`` [s] at ``(t_s, x)``.
+
+        The observers read the auxiliary outputs (contact-patch records) of the last
+        :meth:`rhs` call, so call ``rhs(t_s, x)`` first. They accumulate into ``out`` (default
+        a zeroed array shaped like :attr:`obs`; views by :meth:`observer` offsets), which is
+        returned; the model's own accumulators are not touched.
+        """
+        if out is None:
+            out = np.zeros_like(self.obs)
+        x = np.ascontiguousarray(x, dtype=float)
+        self.kernels.observe(float(t_s), float(dt_s), x, self.aux, self.slow, out, *self._obs_args)
+        return out
+
     def kinematics(self, t_s: float, x: np.ndarray) -> dict[str, np.ndarray]:
         """Marker kinematics (copies) at state ``x``: pos, rot, vel, omg, load; and aux outputs."""
         self.rhs(t_s, x)

@@ -257,7 +257,7 @@ class ModelWearPlant(WearPlant):
         m = self.model
         obs = self._scratch
         obs[:] = 0.0
-        m.kernels.observe(t, self._dt_s, x, m.aux, m.slow, obs, *m._obs_args)
+        m.observe(t, self._dt_s, x, out=obs)
         prof = []
         for p, (o, n) in zip(self.processes, self._obs_slices):
             k = p.n_phi * p.n_y
