@@ -58,6 +58,13 @@ M_PER_10000_KM = 1.0e7
 
 
 # ---------------------------------------------------------------------------------- plant
+def wear_processes(scenario) -> list:
+    """The scenario's wheel-wear processes (those the analysis linearises)."""
+    from railmbs.plugins.wear_frictional_power.process import WheelWearProcess
+
+    return [p for p in scenario.processes if isinstance(p, WheelWearProcess)]
+
+
 class WearPlant:
     """What the analysis needs of a model at steady rolling (the compiled model's adapter).
 
@@ -123,9 +130,8 @@ class ModelWearPlant(WearPlant):
 
     def __init__(self, scenario, samples: int = 6, model=None):
         from railmbs.core.slow_loop import SlowLoop
-        from railmbs.plugins.wear_frictional_power.process import WheelWearProcess
 
-        procs = [p for p in scenario.processes if isinstance(p, WheelWearProcess)]
+        procs = wear_processes(scenario)
         if not procs:
             raise InputError(
                 f"wear-stability: scenario '{scenario.name}' has no wheel-wear process "
@@ -201,6 +207,7 @@ class ModelWearPlant(WearPlant):
         self.phi_contact_rad = np.array(phis)
         self._scratch = np.zeros_like(m.obs)
         self._tables: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
+        self._steady_profiles: dict[int, list[np.ndarray]] = {}
 
     # ---------------------------------------------------------------- helpers
     def _contact_angles(self, t: float, x: np.ndarray) -> list[float]:
@@ -286,10 +293,11 @@ class ModelWearPlant(WearPlant):
         return f, W
 
     def footprint(self, j, order):
-        t = float(self.t_s[j])
-        x = self.x[j]
-        self.model.rhs(t, x)
-        prof = self._wear_profiles(t, x)
+        if j not in self._steady_profiles:  # the steady deposit, the same for every order
+            t = float(self.t_s[j])
+            self.model.rhs(t, self.x[j])
+            self._steady_profiles[j] = self._wear_profiles(t, self.x[j])
+        prof = self._steady_profiles[j]
         g = np.zeros(len(prof), dtype=complex)
         for w, pr in enumerate(prof):
             tot = pr.sum()
@@ -318,7 +326,6 @@ class Linearisation:
     W0: np.ndarray  # (J, n_w)
     theta: np.ndarray  # (J,) spin angle advance Ω (t - t0)
     A_harm: dict[int, np.ndarray] = field(default_factory=dict)
-    C_harm: dict[int, np.ndarray] = field(default_factory=dict)
     cache: dict[Any, Any] = field(default_factory=dict)
 
 
@@ -354,10 +361,8 @@ def linearise(plant: WearPlant, harmonics: int) -> Linearisation:
     for mm in range(-kmax, kmax + 1):
         if abs(mm) <= resolved:
             lin.A_harm[mm] = _fourier(A, theta, mm)
-            lin.C_harm[mm] = _fourier(C, theta, mm)
         else:
             lin.A_harm[mm] = np.zeros((N, N), dtype=complex)
-            lin.C_harm[mm] = np.zeros((nw, N), dtype=complex)
     return lin
 
 
@@ -956,7 +961,7 @@ def wear_stability(
                 "wear-stability: a Scenario object is analysed at its own speed and settings; "
                 "pass a scenario name or file for speeds or overrides"
             )
-    procs = [p for p in base.processes if hasattr(p, "n_phi") and hasattr(p, "observer")]
+    procs = wear_processes(base)
     if not procs:
         raise InputError(
             f"wear-stability: scenario '{base.name}' has no wear law (no wheel-wear process); "
