@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from railmbs.core.codegen import generate_source, load_generated
+from railmbs.core.codegen import generate_source, load_generated, profile_slots
 from railmbs.core.errors import InputError, NumericalInstabilityError
 from railmbs.core.registry import registry
 
@@ -107,7 +107,7 @@ class CompiledModel:
         Wall time of the first compilation in this process [s].
     """
 
-    def __init__(self, vehicle):
+    def __init__(self, vehicle, profile: bool = False):
         t_start = time.perf_counter()
         reg = registry()
         self.vehicle = vehicle
@@ -180,22 +180,29 @@ class CompiledModel:
         types_f: dict[str, Any] = {}
         self.aux_offsets: dict[str, int] = {}
         aux_n = 0
+        memory: list[tuple[int, int]] = []
         for el in vehicle.elements:
             etype = reg.get("force_elements", el.type_name)
             n_aux = int(etype.n_aux(el.params))
-            self.aux_offsets[el.name] = aux_n if n_aux else -1
+            n_mem = int(getattr(etype, "n_memory", lambda p: 0)(el.params))
+            has_aux = n_aux > 0 or n_mem > 0
+            self.aux_offsets[el.name] = aux_n if has_aux else -1
             ints, floats = etype.pack(
                 el.params,
                 [self.marker_index[m.key] for m in el.markers],
-                aux_n if n_aux else -1,
+                aux_n if has_aux else -1,
                 self.slow_offsets,
             )
-            aux_n += n_aux
+            if n_mem > 0:
+                memory.append((aux_n + n_aux, n_mem))
+            aux_n += n_aux + n_mem
             groups_f.setdefault(el.type_name, []).append(
                 (np.asarray(ints, np.int64), np.asarray(floats, float))
             )
             types_f[el.type_name] = etype
         self.aux = np.zeros(max(aux_n, 1))
+        #: (start, length) of the kernels' working memory in ``aux`` (ForceElementType.n_memory)
+        self.memory_ranges = np.array(memory, dtype=np.int64).reshape(-1, 2)
         # ---------------- observers
         groups_o: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
         types_o: dict[str, Any] = {}
@@ -242,8 +249,22 @@ class CompiledModel:
                 _stack([r[0] for r in rows], np.int64, -1),
                 _stack([r[1] for r in rows], float, 0.0),
             ]
-        self.source = generate_source(bsrc, fsrc, osrc)
+        self.source = generate_source(bsrc, fsrc, osrc, profile=profile)
         self.kernels = load_generated(self.source)
+        #: profiling build: names of the cycle counters in :attr:`profile` (per group: body
+        #: types, force-element types; observers; the RK4 driver in all), zeroed by the caller
+        self.profile_slots: list[str] = []
+        if profile:
+            names = profile_slots(len(bsrc), len(fsrc))
+            btypes, ftypes = list(groups_b), list(groups_f)
+            for i, n in enumerate(names):
+                kind, _, g = n.partition(":")
+                if kind in ("body_kin", "body_dyn"):
+                    names[i] = f"{kind}:{btypes[int(g)]}"
+                elif kind == "force":
+                    names[i] = f"force:{ftypes[int(g)]}"
+            self.profile_slots = names
+        self.profile = np.zeros(len(self.profile_slots))
         self._obs_args = tuple(obs_arrays)
         self._args = (
             self.mk_par,
@@ -254,6 +275,8 @@ class CompiledModel:
             self.mk_load,
             self.slow,
             self.aux,
+            self.memory_ranges,
+            *((self.profile,) if profile else ()),
             *body_arrays,
             *force_arrays,
             *obs_arrays,
@@ -320,7 +343,7 @@ class CompiledModel:
         if out is None:
             out = np.zeros_like(self.obs)
         x = np.ascontiguousarray(x, dtype=float)
-        self.kernels.observe(float(t_s), float(dt_s), x, self.aux, self.slow, out, *self._obs_args)
+        self.kernels.observe_once(float(t_s), float(dt_s), x, out, *self._args)
         return out
 
     def kinematics(self, t_s: float, x: np.ndarray) -> dict[str, np.ndarray]:
@@ -562,11 +585,12 @@ class CompiledModel:
         return d
 
 
-def compile_vehicle(vehicle, **options: Any) -> CompiledModel:
-    """Compile ``vehicle`` (see :class:`CompiledModel`)."""
+def compile_vehicle(vehicle, *, profile: bool = False, **options: Any) -> CompiledModel:
+    """Compile ``vehicle`` (see :class:`CompiledModel`); ``profile=True`` builds the drivers
+    with cycle counters per element group (the step budget of ``benchmarks/longterm.py``)."""
     if options:
         raise InputError(f"compile: unknown option '{sorted(options)[0]}'")
-    return CompiledModel(vehicle)
+    return CompiledModel(vehicle, profile=bool(profile))
 
 
 _ = Mapping

@@ -111,6 +111,19 @@ class ForceElementType:
         """Number of auxiliary outputs this element writes into ``aux``."""
         return 0
 
+    def n_memory(self, params: Mapping[str, Any]) -> int:
+        """Floats of working memory the kernel keeps between its calls (default none).
+
+        The memory follows the element's auxiliary outputs in ``aux`` (it starts at
+        ``aux_offset + n_aux``). It persists from call to call within one compiled integration
+        and is zeroed by the core at the start of every integration and of every right-hand-side
+        evaluation from Python, so that a result never depends on calls made before: a kernel
+        may keep warm starts of its iterative solvers there (e.g. the tracked contact search),
+        not state. Results of a run resumed from a checkpoint are then bit for bit those of the
+        uninterrupted run.
+        """
+        return 0
+
     def pack(
         self,
         params: Mapping[str, Any],

@@ -57,6 +57,7 @@ import numpy as np
 from numba import njit
 
 from railmbs.core import contact_patch as cp
+from railmbs.core.cycles import cycles
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import ForceElementType, Profile
 
@@ -64,8 +65,9 @@ from . import geometry_record as gr
 from .creepage import N_OUT as N_CREEP
 from .creepage import OUT_DVN, OUT_ETA, OUT_PHI, OUT_SPEED, OUT_TX, OUT_TY, OUT_XI, creepages_nb
 from .fastsim import DEFAULT_NX, DEFAULT_NY, N_FIELD, fastsim_core
-from .geometry import ERR_NONFINITE, ERR_PENETRATION, contact_points
-from .hertz import STEEL_E_PA, STEEL_POISSON, hertz_kernel
+from .geometry import ERR_NONFINITE, ERR_PENETRATION, contact_points_tracked
+from .geometry import N_MEMORY as N_SEARCH_MEMORY
+from .hertz import STEEL_E_PA, STEEL_POISSON, hertz_tabulated_kernel
 from .kalker_coefficients import flexibilities_nb
 from .linear import linear_kernel
 from .polach import polach_kernel
@@ -88,6 +90,15 @@ X_STATUS = 1  #: 0 ok, -1 non-finite pose, -2 penetration > 5 mm, -3 axle vertic
 X_PEN = 2  #: penetration of point i [m] at X_PEN + i (<= 0: not in contact)
 N_EXTRA = 2 + MAX_POINTS
 N_AUX = MAX_POINTS * cp.N_FIELDS + N_EXTRA
+
+# working memory after the outputs (ForceElementType.n_memory): the tracked search's, then
+# counters of the calls since the memory was zeroed (the step budget, benchmarks/longterm.py)
+M_SEARCH = 0  #: the tracked search's memory (geometry.N_MEMORY floats)
+M_CYC_SEARCH = N_SEARCH_MEMORY  #: cycles (railmbs.core.cycles) in the pose and the search
+M_CYC_NORMAL = M_CYC_SEARCH + 1  #: ... in the normal problems (Hertz)
+M_CYC_TANGENTIAL = M_CYC_SEARCH + 2  #: ... in the tangential problems
+M_PATCHES = M_CYC_SEARCH + 3  #: patches solved
+N_MEMORY = M_CYC_SEARCH + 4
 
 STATUS_AXLE_VERTICAL = -3
 
@@ -140,10 +151,12 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
     cr = work[54 : 54 + N_CREEP]
     field = np.empty((0, 0, N_FIELD))  # FASTSIM without field output
     for e in range(ei.shape[0]):
+        c_start = cycles()
         w = ei[e, I_WHEEL]
         r = ei[e, I_RAIL]
         a0 = ei[e, I_AUX]
         xa = a0 + MAX_POINTS * cp.N_FIELDS
+        mem = aux[a0 + N_AUX : a0 + N_AUX + N_MEMORY]
         for k in range(N_AUX):
             aux[a0 + k] = 0.0
         for k in range(3):
@@ -211,7 +224,10 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
         rc = ef[e, o : o + 4 * (nrb - 1)].reshape((nrb - 1, 4))
         side = ef[e, H_SIDE]
         place = ef[e, H_PLACE : H_PLACE + 13]
-        npt = contact_points(wb, wc, rb, rc, side, place, pos_rel, rot_ns, dr_ref, geo)
+        npt = contact_points_tracked(
+            wb, wc, rb, rc, side, place, pos_rel, rot_ns, dr_ref, mem[M_SEARCH:], geo
+        )
+        mem[M_CYC_SEARCH] += cycles() - c_start
         if npt == ERR_NONFINITE:
             aux[xa + X_STATUS] = -1.0
             continue
@@ -268,7 +284,9 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
                 asum = MIN_CURVATURE_SUM_PER_M
             if bsum < MIN_CURVATURE_SUM_PER_M:
                 bsum = MIN_CURVATURE_SUM_PER_M
-            a_m, b_m, _, n_h, _ = hertz_kernel(asum, bsum, pen, True, estar)
+            c0 = cycles()
+            a_m, b_m, _, n_h, _ = hertz_tabulated_kernel(asum, bsum, pen, True, estar)
+            mem[M_CYC_NORMAL] += cycles() - c0
             # ---- kinematics at the contact point, track frame: midway between the rail and
             # the wheel surface points (equal bodies share the approach equally, Johnson 1985)
             for k in range(3):
@@ -293,6 +311,7 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
             sp = cr[OUT_PHI]
             speed = cr[OUT_SPEED]
             # ---- tangential problem
+            c0 = cycles()
             if model == 0:
                 l1, l2, l3 = flexibilities_nb(a_m, b_m, gmod, nu)
                 fx, fy, mz, pw_local, share = fastsim_core(
@@ -306,6 +325,8 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
                     a_m, b_m, xi, eta, sp, fn, mu, gmod, nu, speed, pka, pks, pfa, pfb
                 )
                 share = 0.0
+            mem[M_CYC_TANGENTIAL] += cycles() - c0
+            mem[M_PATCHES] += 1.0
             # ---- loads: force on the wheel at p, equal and opposite on the rail
             for k in range(3):
                 fvec[k] = fn * nv[k] + fx * cr[OUT_TX + k] + fy * cr[OUT_TY + k]
@@ -526,6 +547,11 @@ class WheelRailContactType(ForceElementType):
     def n_aux(self, params: Mapping[str, Any]) -> int:
         return N_AUX
 
+    def n_memory(self, params: Mapping[str, Any]) -> int:
+        """The tracked contact search's memory (:func:`.geometry.contact_points_tracked`) and
+        the cycle counters of the step budget (``M_*``)."""
+        return N_MEMORY
+
     def placement(self, params: Mapping[str, Any]) -> np.ndarray:
         """The 13 placement floats of the search, wheel profile placed relative to the marker."""
         pair = params["pair"]
@@ -625,6 +651,24 @@ def contact_extras(model, element) -> dict[str, Any]:
     }
 
 
+def work_counters(model, element) -> dict[str, float]:
+    """Counters of an element's calls since the start of the last integration: calls and full
+    searches of the tracked search, cycles (:mod:`railmbs.core.cycles`) in the pose and search,
+    the normal and the tangential problems, patches solved."""
+    from .geometry import M_CALLS, M_FULL
+
+    a = model.aux_offsets[element.name] + N_AUX
+    m = model.aux[a : a + N_MEMORY]
+    return {
+        "search_calls": float(m[M_SEARCH + M_CALLS]),
+        "full_searches": float(m[M_SEARCH + M_FULL]),
+        "search_cycles": float(m[M_CYC_SEARCH]),
+        "normal_cycles": float(m[M_CYC_NORMAL]),
+        "tangential_cycles": float(m[M_CYC_TANGENTIAL]),
+        "patches": float(m[M_PATCHES]),
+    }
+
+
 def check_status(model, element) -> None:
     """Raise :class:`InputError` if the element's last search failed (non-finite pose,
     implausible penetration > 5 mm or a vertical axle), naming the wheel marker's position."""
@@ -655,5 +699,6 @@ __all__ = [
     "contact_extras",
     "force_element_types",
     "patch_records",
+    "work_counters",
     "wheel_rail_contact_kernel",
 ]

@@ -283,18 +283,11 @@ def _dg_extremum(y0, f0, y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir):
     return y1, f1
 
 
-# fmt: off
 @njit(cache=True)
-def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placement,
-           wheel_pos_m, wheel_rot, radius_deviation_m, near_gap_m, max_penetration_m, out):
-    # fmt: on
-    """:func:`contact_points` with explicit thresholds.
-
-    Local minima with a gap up to ``near_gap_m`` (penetration >= -near_gap_m) are reported;
-    a large value returns every local minimum (the contact tables use this). A penetration
-    beyond ``max_penetration_m`` returns ``ERR_PENETRATION`` (``inf``: no check).
-    """
-    ok = math.isfinite(radius_deviation_m) and math.isfinite(near_gap_m)
+def _rail_frame_pose(placement, wheel_pos_m, wheel_rot, geo, m_inv):
+    """The wheel pose in the rail profile frame (``geo``, layout of :func:`_section`) and the
+    inverse placement ``m_inv`` of the rail; False for a non-finite pose or placement."""
+    ok = True
     for k in range(13):
         ok = ok and math.isfinite(placement[k])
     for k in range(3):
@@ -302,17 +295,15 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
         for j in range(3):
             ok = ok and math.isfinite(wheel_rot[k, j])
     if not ok:
-        return ERR_NONFINITE
+        return False
     ar = placement[0:4]
     br = placement[4:6]
     det = ar[0] * ar[3] - ar[1] * ar[2]
-    m_inv = np.empty(4)
     m_inv[0] = ar[3] / det
     m_inv[1] = -ar[1] / det
     m_inv[2] = -ar[2] / det
     m_inv[3] = ar[0] / det
     # pose in the rail frame: origin, then axle (v), x (u) and z (w) axes of the wheel frame
-    geo = np.empty(19)
     ty = wheel_pos_m[1] - br[0]
     tz = wheel_pos_m[2] - br[1]
     geo[0] = m_inv[0] * ty + m_inv[1] * tz
@@ -326,28 +317,43 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
     geo[11] = wheel_rot[0, 2]
     for k in range(7):
         geo[12 + k] = placement[6 + k]
-    r0 = placement[12]
-    dr = radius_deviation_m
+    return True
 
+
+@njit(cache=True)
+def _grid_search(wb, wc, rb, rc, geo, dr, cand, margin):
+    """All local minima of the gap over the wheel profile (steps 2-3 of the module docstring),
+    minima closer than ``MERGE_TOL_M`` merged (the deeper kept), written to the first rows of
+    ``cand``; returns their number.
+
+    ``margin`` receives how far dG/dy_w is from forming a new root (a new minimum), for the
+    tracked search: over the grid points whose neighbours have the same sign of dG/dy_w (away
+    from its roots) and the extrema of the shallow-well search, ``margin[0]`` the smallest
+    ``|dG/dy_w| / |z_r''|`` [m] (``z_r''`` the largest of the point and its neighbours, times
+    ``ZPP_SAFETY``: a lateral shift d changes dG/dy_w there by about ``z_r'' d``) and
+    ``margin[1]`` the smallest ``|dG/dy_w|``.
+    """
+    r0 = geo[18]
     # lateral range of the wheel profile that lies above the rail (theta = 0, z_w = 0)
-    yw_lo = wheel_breaks[0]
-    yw_hi = wheel_breaks[wheel_breaks.shape[0] - 1]
+    yw_lo = wb[0]
+    yw_hi = wb[wb.shape[0] - 1]
     slope = geo[12] * geo[2]
     base = geo[0] + geo[16] * geo[2] - (r0 - geo[17]) * geo[6]
     if abs(slope) > 1e-6:
-        ya = (rail_breaks[0] - base) / slope
-        yb = (rail_breaks[rail_breaks.shape[0] - 1] - base) / slope
+        ya = (rb[0] - base) / slope
+        yb = (rb[rb.shape[0] - 1] - base) / slope
         yw_lo = max(yw_lo, min(ya, yb) - GRID_PAD_M)
         yw_hi = min(yw_hi, max(ya, yb) + GRID_PAD_M)
     if not yw_hi > yw_lo:
         return 0
     n_grid = min(MAX_GRID, int((yw_hi - yw_lo) / GRID_STEP_M) + 2)
     step = (yw_hi - yw_lo) / (n_grid - 1)
-
-    wb, wc, rb, rc = wheel_breaks, wheel_coefs, rail_breaks, rail_coefs
-    cand = np.empty((MAX_CANDIDATES, _N_RES))
     res = np.empty(_N_RES)
     n_cand = 0
+    margin[0] = math.inf
+    margin[1] = math.inf
+    zpp0 = 0.0
+    zpp1 = abs(res[_DDZR])
     # np.int64, not literal -1: numba would compile a second specialisation for a literal
     iw, ir = _section(
         yw_lo, wb, wc, rb, rc, geo, dr, 0.0, np.int64(-1), np.int64(-1), _GRID_TOL_M, res
@@ -361,6 +367,11 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
         th = res[_TH]
         iw, ir = _section(y2, wb, wc, rb, rc, geo, dr, th, iw, ir, _GRID_TOL_M, res)
         f2 = res[_DG]
+        zpp2 = abs(res[_DDZR])
+        zpp = ZPP_SAFETY * max(zpp0, zpp1, zpp2) + 1e-9
+        if k >= 2 and (f0 < 0.0) == (f1 < 0.0) and (f1 < 0.0) == (f2 < 0.0):
+            margin[0] = min(margin[0], abs(f1) / zpp)
+            margin[1] = min(margin[1], abs(f1))
         if n_cand < MAX_CANDIDATES:
             if f1 < 0.0 and f2 >= 0.0:  # a local minimum of G in [y1, y2]
                 _refine(y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir, cand[n_cand])
@@ -373,6 +384,9 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
                 # dG/dy_w approaches zero without a sign change: a shallow well of G may lie
                 # between the grid points; locate the extremum of dG (Brent)
                 ys, fs = _dg_extremum(y0, f0, y1, f1, y2, f2, wb, wc, rb, rc, geo, dr, th, iw, ir)
+                if (fs < 0.0) == (f1 < 0.0):
+                    margin[0] = min(margin[0], abs(fs) / zpp)
+                    margin[1] = min(margin[1], abs(fs))
                 if f1 < 0.0 and fs >= 0.0:  # dG: - + -, the minimum is at the first root
                     _refine(y0, f0, ys, fs, wb, wc, rb, rc, geo, dr, th, iw, ir, cand[n_cand])
                     n_cand += 1
@@ -381,8 +395,8 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
                     n_cand += 1
         y0, f0 = y1, f1
         y1, f1 = y2, f2
-
-    # merge minima closer than MERGE_TOL_M (keep the deeper one)
+        zpp0, zpp1 = zpp1, zpp2
+    # merge minima closer than MERGE_TOL_M (keep the deeper one), then compact
     keep = np.ones(n_cand, dtype=np.bool_)
     for i in range(n_cand):
         for j in range(i + 1, n_cand):
@@ -391,7 +405,23 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
                     keep[j] = False
                 else:
                     keep[i] = False
-    # select up to MAX_POINTS by depth, among those within the reporting threshold
+    n = 0
+    for i in range(n_cand):
+        if keep[i]:
+            if n != i:
+                for k in range(_N_RES):
+                    cand[n, k] = cand[i, k]
+            n += 1
+    return n
+
+
+@njit(cache=True)
+def _emit(cand, n_cand, geo, m_inv, placement, side_sign, near_gap_m, max_penetration_m, out):
+    """Records of the deepest ``MAX_POINTS`` minima with a gap up to ``near_gap_m``, ordered
+    by the wheel-profile position; the return value of :func:`search`."""
+    ar = placement[0:4]
+    br = placement[4:6]
+    keep = np.ones(n_cand, dtype=np.bool_)
     chosen = np.empty(MAX_POINTS, dtype=np.int64)
     n_out = 0
     for _ in range(MAX_POINTS):
@@ -421,6 +451,201 @@ def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placem
     if worst > max_penetration_m:
         return ERR_PENETRATION
     return n_out
+
+
+# fmt: off
+@njit(cache=True)
+def search(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign, placement,
+           wheel_pos_m, wheel_rot, radius_deviation_m, near_gap_m, max_penetration_m, out):
+    # fmt: on
+    """:func:`contact_points` with explicit thresholds.
+
+    Local minima with a gap up to ``near_gap_m`` (penetration >= -near_gap_m) are reported;
+    a large value returns every local minimum (the contact tables use this). A penetration
+    beyond ``max_penetration_m`` returns ``ERR_PENETRATION`` (``inf``: no check).
+    """
+    geo = np.empty(19)
+    m_inv = np.empty(4)
+    ok = math.isfinite(radius_deviation_m) and math.isfinite(near_gap_m)
+    if not (ok and _rail_frame_pose(placement, wheel_pos_m, wheel_rot, geo, m_inv)):
+        return ERR_NONFINITE
+    cand = np.empty((MAX_CANDIDATES, _N_RES))
+    margin = np.empty(2)
+    n_cand = _grid_search(
+        wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, geo, radius_deviation_m, cand, margin
+    )
+    return _emit(
+        cand, n_cand, geo, m_inv, placement, side_sign, near_gap_m, max_penetration_m, out
+    )
+
+
+# ----------------------------------------------------------------------------------------------
+# Tracked search: the minima of the last full search followed by Newton-secant steps
+# ----------------------------------------------------------------------------------------------
+
+#: Safety factor on the first-order estimate of how much dG/dy_w can change before a new
+#: minimum forms (see :func:`contact_points_tracked`).
+TRACK_SAFETY = 0.5
+ZPP_SAFETY = 2.0  #: factor on the largest sampled rail |z''| (the grid samples every 1.5 mm)
+#: A full search is made in any case when the wheel has moved laterally by more than this in the
+#: rail frame since the last one [m] ...
+TRACK_SHIFT_M = 2.0e-4
+#: ... or one of its axes has turned by more than this [rad] ...
+TRACK_TURN_RAD = 1.0e-3
+#: ... or after this many tracked evaluations (at dt = 1e-4 s RK4: every 16 steps, 1.6 ms).
+TRACK_REFRESH = 64
+TRACK_WINDOW_M = 5.0e-4  #: a tracked minimum moving farther than this in one call: full search
+_TRACK_MAX_IT = 12
+_SLOPE_PROBE_M = 1.0e-5  # offset of the second sample of d2G/dy_w2 after a full search [m]
+
+# memory layout of the tracked search (floats)
+M_VALID = 0  #: 1.0 after a full search; zeroed by the integrator at the start of a run
+M_COUNT = 1  #: tracked evaluations since the last full search
+M_POSE = 2  #: 8 floats: the pose (rail frame) of the last full search, geo[0:8]
+M_MARGIN = 10  #: lateral-shift margin of the last full search [m] (_grid_search)
+M_SLOPE_MARGIN = 11  #: smallest |dG/dy_w| away from its roots at the last full search
+M_NCAND = 12  #: number of tracked minima
+M_CAND = 13  #: per minimum: y_w [m], theta [rad], wheel and rail interval hints, d2G/dy_w2
+M_STRIDE = 5
+M_CALLS = M_CAND + M_STRIDE * MAX_CANDIDATES  #: calls since the memory was zeroed
+M_FULL = M_CALLS + 1  #: full searches among them (diagnostics: benchmarks/longterm.py)
+N_MEMORY = M_FULL + 1
+
+
+@njit(cache=True)
+def _store_candidates(cand, n_cand, margin, wb, wc, rb, rc, geo, dr, mem):
+    """Remember the minima of a full search, the pose it was made at and its margin."""
+    tmp = np.empty(_N_RES)
+    mem[M_VALID] = 1.0
+    mem[M_COUNT] = 0.0
+    for k in range(8):
+        mem[M_POSE + k] = geo[k]
+    mem[M_MARGIN] = margin[0]
+    mem[M_SLOPE_MARGIN] = margin[1]
+    mem[M_NCAND] = n_cand
+    for i in range(n_cand):
+        y = cand[i, _YW]
+        th = cand[i, _TH]
+        iw, ir = _section(
+            y + _SLOPE_PROBE_M, wb, wc, rb, rc, geo, dr, th, np.int64(-1), np.int64(-1),
+            _FINE_TOL_M, tmp,
+        )  # fmt: skip
+        o = M_CAND + M_STRIDE * i
+        mem[o] = y
+        mem[o + 1] = th
+        mem[o + 2] = iw
+        mem[o + 3] = ir
+        mem[o + 4] = (tmp[_DG] - cand[i, _DG]) / _SLOPE_PROBE_M
+
+
+@njit(cache=True)
+def _may_track(geo, mem):
+    """True when no new minimum can have formed since the last full search: the change of
+    dG/dy_w caused by the pose change -- to first order ``z_r'' (d + r0 a) + 2 a`` for a lateral
+    shift d and a turn a of the wheel axes (the lowest point of the circle moves by ``r0 a``,
+    the profile's slope turns by ``a``) -- stays below ``TRACK_SAFETY`` times ``|dG/dy_w|`` at
+    every grid point of that search away from the roots (:func:`_grid_search`'s margins),
+    and the hard limits hold."""
+    if mem[M_VALID] != 1.0 or mem[M_COUNT] >= TRACK_REFRESH:
+        return False
+    shift = abs(geo[0] - mem[M_POSE])
+    turn = 0.0
+    for k in range(2, 8):
+        turn = max(turn, abs(geo[k] - mem[M_POSE + k]))
+    if shift > TRACK_SHIFT_M or turn > TRACK_TURN_RAD:
+        return False
+    use = (shift + geo[18] * turn) / mem[M_MARGIN] + 2.0 * turn / mem[M_SLOPE_MARGIN]
+    return use < TRACK_SAFETY
+
+
+@njit(cache=True)
+def _track(wb, wc, rb, rc, geo, dr, mem, cand):
+    """Follow each remembered minimum to the root of dG/dy_w in the new pose by secant steps
+    started with the remembered curvature d2G/dy_w2; returns the number of minima, or -1 when
+    a minimum cannot be followed (no longer a minimum, moved too far, merged with another)."""
+    n_cand = int(mem[M_NCAND])
+    for i in range(n_cand):
+        o = M_CAND + M_STRIDE * i
+        y_start = mem[o]
+        th = mem[o + 1]
+        iw = np.int64(mem[o + 2])
+        ir = np.int64(mem[o + 3])
+        s = mem[o + 4]
+        row = cand[i]
+        iw, ir = _section(y_start, wb, wc, rb, rc, geo, dr, th, iw, ir, _FINE_TOL_M, row)
+        y0 = y_start
+        f0 = row[_DG]
+        done = f0 == 0.0
+        for _ in range(_TRACK_MAX_IT):
+            if done:
+                break
+            if not s > 0.0:  # d2G/dy_w2 <= 0: no longer a minimum
+                return -1
+            y1 = y0 - f0 / s
+            if abs(y1 - y_start) > TRACK_WINDOW_M:
+                return -1
+            iw, ir = _section(y1, wb, wc, rb, rc, geo, dr, row[_TH], iw, ir, _FINE_TOL_M, row)
+            f1 = row[_DG]
+            if abs(y1 - y0) > 1.0e-7:
+                s = (f1 - f0) / (y1 - y0)
+            done = abs(y1 - y0) < _XTOL_M or f1 == 0.0
+            y0 = y1
+            f0 = f1
+        if not done:
+            return -1
+        mem[o] = row[_YW]
+        mem[o + 1] = row[_TH]
+        mem[o + 2] = iw
+        mem[o + 3] = ir
+        mem[o + 4] = s
+        for j in range(i):
+            if abs(cand[j, _YW] - row[_YW]) < MERGE_TOL_M:
+                return -1
+    return n_cand
+
+
+# fmt: off
+@njit(cache=True)
+def contact_points_tracked(wheel_breaks, wheel_coefs, rail_breaks, rail_coefs, side_sign,
+                           placement, wheel_pos_m, wheel_rot, radius_deviation_m, mem, out):
+    # fmt: on
+    """:func:`contact_points` warm-started from the previous call (the force element's hot path).
+
+    ``mem`` (``N_MEMORY`` floats, zeroed: no previous call) holds the local minima of the gap
+    G(y_w) found by the last full search, the pose it was made at and that search's *margin*:
+    the smallest |dG/dy_w| sampled away from its roots. A new minimum needs a new root of
+    dG/dy_w, so none can form while the change of dG/dy_w caused by the pose change -- bounded
+    to first order by the rail's largest |z_r''| times the lateral shift and the turn of the
+    wheel axes (:func:`_may_track`) -- stays below half the margin. Then each remembered minimum
+    is followed by secant steps on dG/dy_w (3-4 sections instead of the ~50 of the grid),
+    converged to the full search's tolerance, so the records agree with :func:`contact_points`
+    to that tolerance (tests/plugins/contact_kalker/test_tracked_search.py). Otherwise, when a
+    minimum cannot be followed, after ``TRACK_REFRESH`` calls or beyond ``TRACK_SHIFT_M`` /
+    ``TRACK_TURN_RAD``, a full search is made and remembered. A vertical shift or a radius
+    deviation adds a constant to G and cannot create a minimum.
+    """
+    geo = np.empty(19)
+    m_inv = np.empty(4)
+    if not (
+        math.isfinite(radius_deviation_m)
+        and _rail_frame_pose(placement, wheel_pos_m, wheel_rot, geo, m_inv)
+    ):
+        mem[M_VALID] = 0.0
+        return ERR_NONFINITE
+    wb, wc, rb, rc = wheel_breaks, wheel_coefs, rail_breaks, rail_coefs
+    dr = radius_deviation_m
+    cand = np.empty((MAX_CANDIDATES, _N_RES))
+    n_cand = -1
+    if _may_track(geo, mem):
+        n_cand = _track(wb, wc, rb, rc, geo, dr, mem, cand)
+        mem[M_COUNT] += 1.0
+    mem[M_CALLS] += 1.0
+    if n_cand < 0:
+        mem[M_FULL] += 1.0
+        margin = np.empty(2)
+        n_cand = _grid_search(wb, wc, rb, rc, geo, dr, cand, margin)
+        _store_candidates(cand, n_cand, margin, wb, wc, rb, rc, geo, dr, mem)
+    return _emit(cand, n_cand, geo, m_inv, placement, side_sign, NEAR_GAP_M, MAX_PENETRATION_M, out)
 
 
 # fmt: off

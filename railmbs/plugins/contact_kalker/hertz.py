@@ -206,6 +206,89 @@ def hertz_kernel(
 
 
 # ---------------------------------------------------------------------------------------------
+# Tabulated shape functions for the hot path
+# ---------------------------------------------------------------------------------------------
+
+#: The shape of the Hertz ellipse depends on the curvature ratio r = A_major/A_minor only:
+#: ln g, ln K and ln D (g = minor/major, K and D = (K - E)/e^2 at m = 1 - g^2) are tabulated
+#: over u = ln r in [TABLE_U0, 0] with step 1/TABLE_PER_UNIT and read by four-point (cubic)
+#: Lagrange interpolation: relative error below 1e-10 (test_contact_hertz.py), ~30 ns instead
+#: of the ~2 us of the secant solve. Outside the table (r < 6e-6) the solve is used.
+TABLE_U0 = -12.0
+TABLE_PER_UNIT = 256
+_TABLE_N = int(-TABLE_U0 * TABLE_PER_UNIT) + 1
+
+
+@njit(cache=True)
+def _shape_table(u0: float, h: float, n: int) -> np.ndarray:
+    """Rows (ln g, ln K, ln D) at u = u0 + j h, j = 0 .. n - 1 (the last at u = 0)."""
+    out = np.empty((n, 3))
+    for j in range(n):
+        u = min(u0 + j * h, 0.0)
+        g = axis_ratio_from_curvature_ratio(math.exp(u))
+        k, d = elliptic_kd(1.0 - g * g)
+        out[j, 0] = math.log(g)
+        out[j, 1] = math.log(k)
+        out[j, 2] = math.log(d)
+    return out
+
+
+_SHAPE_TABLE = _shape_table(TABLE_U0, 1.0 / TABLE_PER_UNIT, _TABLE_N)
+
+
+@njit(cache=True, inline="always")
+def _shape_lookup(r: float) -> tuple[float, float, float]:
+    """(g, K, D) for the curvature ratio r in (0, 1]: table, or the secant solve below it."""
+    x = (math.log(r) - TABLE_U0) * TABLE_PER_UNIT
+    if not x >= 0.0:
+        g = axis_ratio_from_curvature_ratio(r)
+        k, d = elliptic_kd(1.0 - g * g)
+        return g, k, d
+    i = min(max(int(x) - 1, 0), _TABLE_N - 4)  # stencil: nodes i .. i + 3
+    t = x - i
+    w0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0
+    w1 = t * (t - 2.0) * (t - 3.0) / 2.0
+    w2 = -t * (t - 1.0) * (t - 3.0) / 2.0
+    w3 = t * (t - 1.0) * (t - 2.0) / 6.0
+    tab = _SHAPE_TABLE
+    lg = w0 * tab[i, 0] + w1 * tab[i + 1, 0] + w2 * tab[i + 2, 0] + w3 * tab[i + 3, 0]
+    lk = w0 * tab[i, 1] + w1 * tab[i + 1, 1] + w2 * tab[i + 2, 1] + w3 * tab[i + 3, 1]
+    ld = w0 * tab[i, 2] + w1 * tab[i + 1, 2] + w2 * tab[i + 2, 2] + w3 * tab[i + 3, 2]
+    return math.exp(lg), math.exp(lk), math.exp(ld)
+
+
+@njit(cache=True)
+def hertz_tabulated_kernel(
+    a_curv: float, b_curv: float, value: float, from_penetration: bool, e_star: float
+) -> tuple[float, float, float, float, float]:
+    """:func:`hertz_kernel` with the ellipse shape from the table (the contact element's hot
+    path); same arguments and results, relative difference below 1e-10."""
+    if not (a_curv > 0.0 and b_curv > 0.0 and e_star > 0.0):
+        nan = math.nan
+        return nan, nan, nan, nan, nan
+    if not value > 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    if a_curv <= b_curv:
+        a_major, r = a_curv, a_curv / b_curv
+    else:
+        a_major, r = b_curv, b_curv / a_curv
+    g, k, d = _shape_lookup(r)
+    if from_penetration:
+        delta = value
+        force = (2.0 * math.pi * e_star / 3.0) * (delta / k) ** 1.5 * math.sqrt(d / a_major)
+    else:
+        force = value
+    major = (3.0 * force * d / (2.0 * math.pi * e_star * a_major)) ** (1.0 / 3.0)
+    minor = major * g
+    if not from_penetration:
+        delta = 3.0 * force * k / (2.0 * math.pi * e_star * major)
+    p0 = 3.0 * force / (2.0 * math.pi * major * minor)
+    if a_curv <= b_curv:
+        return major, minor, delta, force, p0
+    return minor, major, delta, force, p0
+
+
+# ---------------------------------------------------------------------------------------------
 # Python API
 # ---------------------------------------------------------------------------------------------
 

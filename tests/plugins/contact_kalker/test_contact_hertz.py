@@ -115,6 +115,34 @@ def test_load_penetration_round_trip_and_scaling(a_curv, b_curv, force_n):
     assert 2.0 / 3.0 * r.pmax_pa * math.pi * r.a_m * r.b_m == pytest.approx(force_n, rel=1e-12)
 
 
+@settings(max_examples=200, deadline=None)
+@given(
+    st.floats(-2.0, 3.5),
+    st.floats(-2.0, 3.5),
+    st.floats(-8.0, -3.0),
+    st.booleans(),
+)
+def test_tabulated_shape_equals_the_solve(log_a, log_b, log_value, from_penetration):
+    """The hot path's tabulated ellipse shape (hertz_tabulated_kernel) against the secant solve
+    of the shape equation (hertz_kernel): every result within 1e-10 relative, for curvature
+    ratios 1e-5.5 .. 1 both ways round, from penetration and from load."""
+    a, b = 10.0**log_a, 10.0**log_b
+    value = 10.0**log_value if from_penetration else 10.0 ** (log_value + 9.0)
+    exact = np.array(hertz.hertz_kernel(a, b, value, from_penetration, E_STAR))
+    table = np.array(hertz.hertz_tabulated_kernel(a, b, value, from_penetration, E_STAR))
+    np.testing.assert_allclose(table, exact, rtol=1e-10)
+
+
+@pytest.mark.parametrize("ratio", [1.0, 1.0 - 1e-12, 0.3, 1e-5, 1e-7])
+def test_tabulated_shape_edges(ratio):
+    """Circular patch, the table's end nodes and the solve below the table (r < 6e-6)."""
+    exact = np.array(hertz.hertz_kernel(ratio, 1.0, 1e-5, True, E_STAR))
+    table = np.array(hertz.hertz_tabulated_kernel(ratio, 1.0, 1e-5, True, E_STAR))
+    np.testing.assert_allclose(table, exact, rtol=1e-10)
+    g_ref = hertz.semi_axis_ratio_scipy(ratio)  # independent route through scipy
+    assert table[1] / table[0] == pytest.approx(g_ref, rel=1e-8)
+
+
 def test_no_contact_gives_zeros():
     for r in (hertz.hertz_from_load(1.0, 2.0, 0.0), hertz.hertz_from_penetration(1.0, 2.0, -1e-5)):
         assert (r.a_m, r.b_m, r.normal_force_n, r.pmax_pa) == (0.0, 0.0, 0.0, 0.0)
