@@ -99,11 +99,11 @@ def main() -> None:
     per_step_us = window_wall / steps * 1e6 if steps else float("nan")
     simulated = args.windows * scen.window_s + scen.settle_s
     rtf = simulated / wall
-    projected = (
-        wall
-        / (args.windows * scen.window_s + scen.settle_s)
-        * (full_windows * scen.window_s + scen.settle_s)
-    )
+    # the start (equilibrium, settle, opening the file) once, the windows as many times as the
+    # full run has them (per window: integration, wear update, writing)
+    start = wall - window_wall
+    per_window = window_wall / args.windows
+    projected = start + per_window * full_windows
     print(
         f"scenario {name}: {args.windows} windows of {scen.window_s:.4f} s (+{scen.settle_s} s settle) "
         f"in {wall:.2f} s wall; full run: {full_windows} windows"

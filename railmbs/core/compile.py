@@ -15,7 +15,9 @@ from typing import Any
 import numpy as np
 
 from railmbs.core.codegen import generate_source, load_generated, profile_slots
+from railmbs.core.deep_stack import call_with_deep_stack
 from railmbs.core.errors import InputError, NumericalInstabilityError
+from railmbs.core.precompile import precompile
 from railmbs.core.registry import registry
 
 
@@ -283,9 +285,33 @@ class CompiledModel:
         )
         self._body_types = body_types
         self._element_types = types_f
-        # compile now (first call), so compile time is separate from run time
+        # compile now (first call), so compile time is separate from run time: the element
+        # kernels first (shallow, on two cores, railmbs.core.precompile), then the driver
         xd = np.zeros_like(self.x0)
-        self.kernels.evaluate(0.0, self.x0.copy(), xd, *self._args)
+        x = self.x0.copy()
+        n = self.n_dof
+        mk = (self.mk_par, self.mk_pos, self.mk_rot)
+        jobs = []
+        for g in range(len(bsrc)):
+            bi, bf = body_arrays[2 * g], body_arrays[2 * g + 1]
+            kin = (0.0, x[:n], x[n:], bi, bf, *mk, self.mk_vel, self.mk_omg)
+            dyn = (0.0, x[:n], x[n:], bi, bf, *mk, self.mk_load, xd[n:])
+            jobs += [(getattr(self.kernels, f"_bk{g}"), kin)]
+            jobs += [(getattr(self.kernels, f"_bd{g}"), dyn)]
+        for g in range(len(fsrc)):
+            fi, ff = force_arrays[2 * g], force_arrays[2 * g + 1]
+            args = (0.0, fi, ff, self.mk_pos, self.mk_rot, self.mk_vel, self.mk_omg)
+            jobs += [(getattr(self.kernels, f"_fk{g}"), (*args, self.mk_load, self.slow, self.aux))]
+        for g in range(len(osrc)):
+            oi, of = obs_arrays[2 * g], obs_arrays[2 * g + 1]
+            jobs += [
+                (
+                    getattr(self.kernels, f"_ok{g}"),
+                    (0.0, 0.0, oi, of, self.aux, self.slow, self.obs),
+                )
+            ]
+        self.precompiled = precompile(jobs)
+        call_with_deep_stack(self.kernels.evaluate, 0.0, x, xd, *self._args)
         self.compile_s = time.perf_counter() - t_start
 
     # ------------------------------------------------------------------ state access

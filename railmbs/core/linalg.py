@@ -5,7 +5,7 @@ from __future__ import annotations
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cholesky_solve(A, b, n):
     """Solve ``A x = b`` for the leading ``n x n`` block of an SPD ``A`` in place.
 

@@ -63,7 +63,7 @@ _DG_MAX_EVAL = 16  # evaluations of dG in the search for a shallow well between 
 _SHOULDER_SLOPE = 0.02  # |dG/dy_w| below which a grid extremum of dG is examined [-]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def eval_hint(breaks, coefs, y, i):
     """Like :func:`railmbs.plugins.profiles.spline.eval_spline`, with an interval hint.
 

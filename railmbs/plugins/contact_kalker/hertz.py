@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from railmbs.core.deep_stack import call_with_deep_stack
 from railmbs.core.errors import InputError
 
 #: Default elastic constants of wheel and rail steel: E = 210 GPa, nu = 0.28 (values commonly
@@ -233,10 +234,10 @@ def _shape_table(u0: float, h: float, n: int) -> np.ndarray:
     return out
 
 
-_SHAPE_TABLE = _shape_table(TABLE_U0, 1.0 / TABLE_PER_UNIT, _TABLE_N)
+_SHAPE_TABLE = call_with_deep_stack(_shape_table, TABLE_U0, 1.0 / TABLE_PER_UNIT, _TABLE_N)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _shape_lookup(r: float) -> tuple[float, float, float]:
     """(g, K, D) for the curvature ratio r in (0, 1]: table, or the secant solve below it."""
     x = (math.log(r) - TABLE_U0) * TABLE_PER_UNIT

@@ -18,7 +18,8 @@ from railmbs.plugins.studies_ice1.scenarios import _named, ice1
 
 REFERENCE = Path(__file__).with_name("data") / "short_runs_reference.json"
 #: short-run settings: 2 windows of 2 revolutions each (fast), everything else as in the files
-SHORT = {"n_bar_revolutions": 2.0, "settle_s": 0.02}
+# the step the stored figures were computed with (the scenarios default to 2e-4 s since)
+SHORT = {"n_bar_revolutions": 2.0, "settle_s": 0.02, "dt_s": 1e-4}
 SCENARIOS = (
     "ice1-oor1",
     "ice1-oor2",
