@@ -49,20 +49,28 @@ from railmbs.core.errors import InputError
 
 
 def _append(group: h5py.Group, name: str, row: np.ndarray, index: int) -> None:
-    row = np.asarray(row, dtype=float)
+    _append_rows(group, name, np.asarray(row, dtype=float)[None], index)
+
+
+def _append_rows(group: h5py.Group, name: str, rows: np.ndarray, index: int) -> None:
+    """Write ``rows`` (first axis: rows) at ``index, index + 1, ...`` of dataset ``name``
+    (created extensible along its first axis), with one resize and one write."""
+    rows = np.asarray(rows, dtype=float)
+    shape = rows.shape[1:]
     if name not in group:
-        shape = (0,) + row.shape
+        size = int(np.prod(shape)) if shape else 1
         group.create_dataset(
             name,
-            shape=shape,
-            maxshape=(None,) + row.shape,
+            shape=(0,) + shape,
+            maxshape=(None,) + shape,
             dtype="f8",
-            chunks=(max(1, min(1024, 2**20 // max(1, row.size * 8))),) + row.shape,
+            chunks=(max(1, min(1024, 2**20 // max(1, size * 8))),) + shape,
         )
     ds = group[name]
-    if ds.shape[0] < index + 1:
-        ds.resize(index + 1, axis=0)
-    ds[index] = row
+    end = index + rows.shape[0]
+    if ds.shape[0] < end:
+        ds.resize(end, axis=0)
+    ds[index:end] = rows
 
 
 def _fsync(path: Path) -> None:
@@ -198,9 +206,58 @@ class ResultWriter:
             return
         pending, self._pending = self._pending, []
         with atomic_h5(self.path, "a") as f:
-            for rec in pending:
-                self._write_window(f, **rec)
+            if not self._write_windows(f, pending):
+                for rec in pending:
+                    self._write_window(f, **rec)
         self._last_flush = time.monotonic()
+
+    def _write_windows(self, f, pending: list[dict]) -> bool:
+        """Write a batch of consecutive windows dataset by dataset (one resize and write each);
+        False, with nothing written, when their slow states, observers or diagnostics do not
+        have the same names (then they are written one by one)."""
+        first = pending[0]
+        for rec in pending[1:]:
+            for key in ("slow", "observers", "diagnostics"):
+                if rec[key].keys() != first[key].keys():
+                    return False
+        w = f["windows"]
+        start = int(w.attrs["complete"])
+        indices = [rec["index"] for rec in pending]
+        if indices != list(range(start, start + len(pending))):
+            raise InputError(
+                f"result file '{self.path}': expected windows from {start}, got {indices[0]}"
+            )
+        for key in ("t_end_s", "state", "next_step_s", "steps", "wall_s"):
+            _append_rows(
+                w, key, np.array([np.asarray(r[key], dtype=float) for r in pending]), start
+            )
+        for group, key, offset in (("slow", "slow", 1), ("observers", "observers", 0)):
+            for name in first[key]:
+                rows = np.array([r[key][name] for r in pending], dtype=float)
+                _append_rows(f[group], name, rows, start + offset)
+        for name in first["diagnostics"]:
+            rows = np.array([float(r["diagnostics"][name]) for r in pending])
+            _append_rows(f["diagnostics"], name, rows, start)
+        ts = f["timeseries"]
+        n0 = int(ts.attrs.get("n_complete", 0))
+        last_t = ts["t_s"][n0 - 1] if n0 > 0 and "t_s" in ts else None
+        t_rows: list[float] = []
+        x_rows: list[np.ndarray] = []
+        for rec in pending:
+            out_t, out_x = rec["out_t"], rec["out_x"]
+            if not len(out_t):
+                continue
+            # skip the first output of a window when it repeats the previous window's last
+            k0 = 1 if last_t is not None and last_t == out_t[0] else 0
+            t_rows += [float(v) for v in out_t[k0:]]
+            x_rows += [row for row in out_x[k0:]]
+            last_t = out_t[-1]
+        if t_rows:
+            _append_rows(ts, "t_s", np.array(t_rows), n0)
+            _append_rows(ts, "x", np.array(x_rows), n0)
+        ts.attrs["n_complete"] = n0 + len(t_rows)
+        w.attrs["complete"] = start + len(pending)
+        return True
 
     def _write_window(
         self,
