@@ -180,30 +180,7 @@ def hertz_kernel(
         ``(a_m, b_m, penetration_m, normal_force_n, pmax_pa)``; all zero for ``value <= 0``,
         all NaN for non-positive curvature sums.
     """
-    if not (a_curv > 0.0 and b_curv > 0.0 and e_star > 0.0):
-        nan = math.nan
-        return nan, nan, nan, nan, nan
-    if not value > 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0
-    if a_curv <= b_curv:
-        a_major, r = a_curv, a_curv / b_curv
-    else:
-        a_major, r = b_curv, b_curv / a_curv
-    g = axis_ratio_from_curvature_ratio(r)
-    k, d = elliptic_kd(1.0 - g * g)
-    if from_penetration:
-        delta = value
-        force = (2.0 * math.pi * e_star / 3.0) * (delta / k) ** 1.5 * math.sqrt(d / a_major)
-    else:
-        force = value
-    major = (3.0 * force * d / (2.0 * math.pi * e_star * a_major)) ** (1.0 / 3.0)
-    minor = major * g
-    if not from_penetration:
-        delta = 3.0 * force * k / (2.0 * math.pi * e_star * major)
-    p0 = 3.0 * force / (2.0 * math.pi * major * minor)
-    if a_curv <= b_curv:
-        return major, minor, delta, force, p0
-    return minor, major, delta, force, p0
+    return _hertz(a_curv, b_curv, value, from_penetration, e_star, False)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -264,6 +241,12 @@ def hertz_tabulated_kernel(
 ) -> tuple[float, float, float, float, float]:
     """:func:`hertz_kernel` with the ellipse shape from the table (the contact element's hot
     path); same arguments and results, relative difference below 1e-10."""
+    return _hertz(a_curv, b_curv, value, from_penetration, e_star, True)
+
+
+@njit(cache=True)
+def _hertz(a_curv, b_curv, value, from_penetration, e_star, tabulated):
+    """Both Hertz kernels: the shape from the table (``tabulated``) or the secant solve."""
     if not (a_curv > 0.0 and b_curv > 0.0 and e_star > 0.0):
         nan = math.nan
         return nan, nan, nan, nan, nan
@@ -273,7 +256,11 @@ def hertz_tabulated_kernel(
         a_major, r = a_curv, a_curv / b_curv
     else:
         a_major, r = b_curv, b_curv / a_curv
-    g, k, d = _shape_lookup(r)
+    if tabulated:
+        g, k, d = _shape_lookup(r)
+    else:
+        g = axis_ratio_from_curvature_ratio(r)
+        k, d = elliptic_kd(1.0 - g * g)
     if from_penetration:
         delta = value
         force = (2.0 * math.pi * e_star / 3.0) * (delta / k) ** 1.5 * math.sqrt(d / a_major)
