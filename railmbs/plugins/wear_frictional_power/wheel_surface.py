@@ -208,9 +208,13 @@ def deposit(
 def deposit_patch(dm_kg, patch, dt_s, radius_m, direction, y0_m, dy_m, seg_mass, seg_mpw):
     """:func:`deposit` for one contact-patch record during a step of ``dt_s`` seconds.
 
-    Reads the patch angle ``WHEEL_ANGLE_RAD`` (start of the step), semi-axes, lateral position
-    and speed ``V0`` from the record; the patch moves by ``|V0| dt / r`` towards increasing angle
-    for ``direction >= 0``, decreasing angle otherwise.
+    Reads the patch angle ``WHEEL_ANGLE_RAD`` (at the time of the record, the start of the
+    step), semi-axes, lateral position and speed ``V0`` from the record. The record's wear
+    ``dm_kg = rate * dt`` stands for the interval of ``dt`` centred on its time (midpoint rule:
+    second order in the step), so the patch is swept over ``|V0| dt / r`` centred on its angle,
+    towards increasing angle for ``direction >= 0``, decreasing angle otherwise. (A sweep from
+    the record's angle forwards would deposit the wear half a step late: a first-order error,
+    measured in docs/performance.md.)
     """
     phi0 = patch[WHEEL_ANGLE_RAD]
     dphi = abs(patch[SPEED_M_S]) * dt_s / radius_m
@@ -218,8 +222,8 @@ def deposit_patch(dm_kg, patch, dt_s, radius_m, direction, y0_m, dy_m, seg_mass,
         dphi = -dphi
     deposit(
         dm_kg,
-        phi0,
-        phi0 + dphi,
+        phi0 - 0.5 * dphi,
+        phi0 + 0.5 * dphi,
         patch[A_M],
         patch[Y_WHEEL_M],
         patch[B_M],

@@ -394,10 +394,11 @@ def test_single_pulse_per_revolution_grows_only_swept_segments():
     dt = sc.integrator["dt_s"]
     dm = revs * K_MILD * abs(V0 * fx * xi) * dt * 1e4  # scaled mass of the pulses
     # independent hand calculation: a material point at angle x is worn while inside the
-    # patch [c - h, c + h] that moves by dphi: time share = overlap of [x - dphi, x] with it
+    # patch [c - h, c + h] that moves by dphi centred on the record's angle c (midpoint rule):
+    # time share = overlap of [x - dphi/2, x + dphi/2] with it
     c, h = s0 * dphi, a / R0
-    th = np.linspace(c - h, c + h + dphi, 400001)
-    dens = np.clip(np.minimum(th, c + h) - np.maximum(th - dphi, c - h), 0.0, None)
+    th = np.linspace(c - h - dphi / 2, c + h + dphi / 2, 400001)
+    dens = np.clip(np.minimum(th + dphi / 2, c + h) - np.maximum(th - dphi / 2, c - h), 0.0, None)
     dth = TWO_PI / n_phi
     seg = np.floor(th / dth).astype(int)
     share = np.bincount(seg, weights=dens, minlength=n_phi)[:n_phi]

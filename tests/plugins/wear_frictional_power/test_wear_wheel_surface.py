@@ -184,10 +184,13 @@ def test_backwards_rolling_sweeps_decreasing_angles():
     deposit_patch(1.0, rec, dt, R, -1.0, ws.y0_m, ws.dy_m, ws.seg_mass, ws.seg_mpw)
     k = np.nonzero(ws.seg_mass[:, 0])[0]
     centres = (k + 0.5) * 2 * math.pi / n_phi
-    assert (
-        centres.min() > 0.5 - 0.435 - 2 * math.pi / n_phi
-        and centres.max() < 0.5 + 2 * math.pi / n_phi
-    )
+    # the sweep of 0.435 rad is centred on the record's angle (midpoint rule in time)
+    seg = 2 * math.pi / n_phi
+    assert centres.min() > 0.5 - 0.2175 - 1e-3 / R - seg
+    assert centres.max() < 0.5 + 0.2175 + 1e-3 / R + seg
+    # the mass is centred on the record's angle: first moment over the unwrapped angles
+    m = ws.seg_mass[k, 0]
+    assert np.sum(m * centres) / np.sum(m) == pytest.approx(0.5, abs=0.01 * seg)
 
 
 def test_resolution_warning_names_the_minimum():
