@@ -40,7 +40,7 @@ N_FLOAT = 43
 COORDINATES = ("x", "y", "z")
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _coords(y, yd, bi, bf, b, q, qd):
     # (row index b instead of row views: a view costs a reference-count update per use)
     off = bi[b, BI_OFF]

@@ -56,7 +56,7 @@ def _array(
 
 
 # --------------------------------------------------------------------------- spring_damper
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _vex_skew(A, out):
     out[0] = 0.5 * (A[2, 1] - A[1, 2])
     out[1] = 0.5 * (A[0, 2] - A[2, 0])

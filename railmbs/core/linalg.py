@@ -5,7 +5,7 @@ from __future__ import annotations
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cholesky_solve(A, b, n):
     """Solve ``A x = b`` for the leading ``n x n`` block of an SPD ``A`` in place.
 

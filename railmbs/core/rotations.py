@@ -31,7 +31,7 @@ def parse_sequence(seq: str, where: str = "body") -> tuple[int, int, int]:
     return AXES[s[0]], AXES[s[1]], AXES[s[2]]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def axis_rotation_cs(axis, c, s, out):
     """Elementary rotation about ``axis`` from its cosine ``c`` and sine ``s``."""
     for i in range(3):
@@ -47,7 +47,7 @@ def axis_rotation_cs(axis, c, s, out):
     out[d, b] = s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rot_t_vec_cs(axis, c, s, v, out):
     """out = R_axis^T v from cosine and sine of the angle."""
     a = axis
@@ -61,7 +61,7 @@ def rot_t_vec_cs(axis, c, s, v, out):
     out[d] = -s * vb + c * vd
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kinematics_cs(i, j, k, cs, ad, R, H, hdot_ad, w):
     """R, H and H_dot a_dot from cos/sin of the three angles ``cs = [c1, s1, c2, s2, c3, s3]``.
 

@@ -26,7 +26,7 @@ FIELD_X, FIELD_Y, FIELD_PX, FIELD_PY, FIELD_VX, FIELD_VY, FIELD_SLIP = range(7)
 N_FIELD = 7
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def relaxed_direction(
     n0: float, d0: float, ek: float, tl: float, t1x: float, t1y: float
 ) -> tuple[float, float]:
@@ -46,7 +46,7 @@ def relaxed_direction(
     return t1x * c1 - t1y * s1, t1x * s1 + t1y * c1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def lag_tan(cr: float, dt: float, fac: float) -> float:
     """``tan(fac * atan2(cr, dt))`` for ``dt = 1 + cos(dpsi) >= 0``, ``cr = sin(dpsi)``: the
     tangent of the lag ``fac dpsi / 2`` of a slip step (see :func:`_slip_step`). Small turns

@@ -63,7 +63,9 @@ _DG_MAX_EVAL = 16  # evaluations of dG in the search for a shallow well between 
 _SHOULDER_SLOPE = 0.02  # |dG/dy_w| below which a grid extremum of dG is examined [-]
 
 
-@njit(cache=True)
+# numba-level inlining: LLVM does not inline this one, and the search evaluates it twice per
+# section (a call costs ~45 % of the full search, docs/performance.md)
+@njit(cache=True, inline="always")
 def eval_hint(breaks, coefs, y, i):
     """Like :func:`railmbs.plugins.profiles.spline.eval_spline`, with an interval hint.
 

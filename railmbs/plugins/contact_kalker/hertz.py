@@ -214,7 +214,7 @@ def _shape_table(u0: float, h: float, n: int) -> np.ndarray:
 _SHAPE_TABLE = call_with_deep_stack(_shape_table, TABLE_U0, 1.0 / TABLE_PER_UNIT, _TABLE_N)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _shape_lookup(r: float) -> tuple[float, float, float]:
     """(g, K, D) for the curvature ratio r in (0, 1]: table, or the secant solve below it."""
     x = (math.log(r) - TABLE_U0) * TABLE_PER_UNIT

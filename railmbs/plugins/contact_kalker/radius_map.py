@@ -127,7 +127,7 @@ def add_radius_map(
 # ------------------------------------------------------------------------------ compiled
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _catmull_rom(slow, off, n_phi, n_y, s, phi):
     """Value and d/dφ of strip ``s`` at ``φ`` (periodic Catmull-Rom Hermite)."""
     u = (phi % TWO_PI) * (n_phi / TWO_PI) - 0.5
