@@ -168,7 +168,9 @@ def test_random_smooth_paths(setup, side, y0, amp, freq, roll, yaw, dr):
         for u in s
     ]
     rows, _ = _walk(setup, side, path, dr)
-    _check(rows)
+    bad = _check(rows)  # each difference follows a change of the set of minima ...
+    changes = sum(rows[i][4] != rows[i - 1][4] for i in range(1, len(rows)))
+    assert bad <= TRACK_REFRESH * changes  # ... and lasts at most TRACK_REFRESH calls
 
 
 def test_jump_makes_a_full_search(setup):
