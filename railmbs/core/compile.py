@@ -267,7 +267,6 @@ class CompiledModel:
                     names[i] = f"force:{ftypes[int(g)]}"
             self.profile_slots = names
         self.profile = np.zeros(len(self.profile_slots))
-        self._obs_args = tuple(obs_arrays)
         self._args = (
             self.mk_par,
             self.mk_pos,
