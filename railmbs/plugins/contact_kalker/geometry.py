@@ -346,6 +346,8 @@ def _grid_search(wb, wc, rb, rc, geo, dr, cand, margin):
         yb = (rb[rb.shape[0] - 1] - base) / slope
         yw_lo = max(yw_lo, min(ya, yb) - GRID_PAD_M)
         yw_hi = min(yw_hi, max(ya, yb) + GRID_PAD_M)
+    margin[0] = 0.0  # no margin known (yet): the tracked search searches in full
+    margin[1] = 0.0
     if not yw_hi > yw_lo:
         return 0
     n_grid = min(MAX_GRID, int((yw_hi - yw_lo) / GRID_STEP_M) + 2)
@@ -354,12 +356,12 @@ def _grid_search(wb, wc, rb, rc, geo, dr, cand, margin):
     n_cand = 0
     margin[0] = math.inf
     margin[1] = math.inf
-    zpp0 = 0.0
-    zpp1 = abs(res[_DDZR])
     # np.int64, not literal -1: numba would compile a second specialisation for a literal
     iw, ir = _section(
         yw_lo, wb, wc, rb, rc, geo, dr, 0.0, np.int64(-1), np.int64(-1), _GRID_TOL_M, res
     )
+    zpp0 = 0.0
+    zpp1 = abs(res[_DDZR])
     y1 = yw_lo
     f1 = res[_DG]
     y0 = y1
@@ -398,6 +400,9 @@ def _grid_search(wb, wc, rb, rc, geo, dr, cand, margin):
         y0, f0 = y1, f1
         y1, f1 = y2, f2
         zpp0, zpp1 = zpp1, zpp2
+    if margin[0] == math.inf or margin[1] == math.inf:  # no grid point away from the roots
+        margin[0] = 0.0
+        margin[1] = 0.0
     # merge minima closer than MERGE_TOL_M (keep the deeper one), then compact
     keep = np.ones(n_cand, dtype=np.bool_)
     for i in range(n_cand):
@@ -555,6 +560,8 @@ def _may_track(geo, mem):
     for k in range(2, 8):
         turn = max(turn, abs(geo[k] - mem[M_POSE + k]))
     if shift > TRACK_SHIFT_M or turn > TRACK_TURN_RAD:
+        return False
+    if not (mem[M_MARGIN] > 0.0 and mem[M_SLOPE_MARGIN] > 0.0):  # no margin: search in full
         return False
     use = (shift + geo[18] * turn) / mem[M_MARGIN] + 2.0 * turn / mem[M_SLOPE_MARGIN]
     return use < TRACK_SAFETY

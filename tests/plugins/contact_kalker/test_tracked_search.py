@@ -17,6 +17,9 @@ from hypothesis import strategies as st
 from railmbs.plugins.contact_kalker import geometry_record as R
 from railmbs.plugins.contact_kalker.geometry import (
     M_COUNT,
+    M_FULL,
+    M_MARGIN,
+    M_SLOPE_MARGIN,
     M_VALID,
     MAX_POINTS,
     N_GEOM,
@@ -188,3 +191,21 @@ def test_jump_makes_a_full_search(setup):
     assert n_got == n_ref
     np.testing.assert_array_equal(out, ref)
     assert mem[M_COUNT] == 0.0  # the memory was renewed
+
+
+def test_no_margin_no_tracking(setup):
+    """A wheel whose profile lies beside the rail (no grid to sample): the search records no
+    margin, so the next call searches in full again instead of trusting the empty result."""
+    pair, (wb, wc, rb, rc) = setup
+    place = placement_array(pair, "right")
+    mem = np.zeros(N_MEMORY)
+    out = np.zeros((MAX_POINTS, N_GEOM))
+    pos, rot = _pose(pair, 0.3, 0.0, 0.0, 0.0)  # 30 cm to the side
+    for _ in range(3):
+        assert contact_points_tracked(wb, wc, rb, rc, 1.0, place, pos, rot, 0.0, mem, out) == 0
+    assert mem[M_MARGIN] == 0.0 and mem[M_SLOPE_MARGIN] == 0.0
+    assert mem[M_FULL] == 3.0  # every call a full search
+    # on the rail the margins are finite and positive
+    pos, rot = _pose(pair, 0.001, 0.0, 0.0, -2e-5)
+    contact_points_tracked(wb, wc, rb, rc, 1.0, place, pos, rot, 0.0, mem, out)
+    assert 0.0 < mem[M_MARGIN] < 1.0 and 0.0 < mem[M_SLOPE_MARGIN] < 1.0
