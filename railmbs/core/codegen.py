@@ -374,25 +374,22 @@ _NO_T = np.zeros(1)
 
 def evaluate(t, x, xd, {ARGS}):
     """One right-hand-side evaluation into ``xd`` (for Python callers: linearisation, tests)."""
-    run_rk4(t, 0.0, -1, x, 0, _NO_T, xd.reshape((1, xd.shape[0])), obs_none(), {ARGS})
+    run_rk4(t, 0.0, -1, x, 0, _NO_T, xd.reshape((1, xd.shape[0])), _NO_T, {ARGS})
 
 
 def observe_once(t, dt, x, obs, {ARGS}):
     """One observer pass into ``obs`` (reads the records of the last evaluation)."""
     run_rk4(t, dt, -2, x, 0, _NO_T, x.reshape((1, x.shape[0])), obs, {ARGS})
-
-
-def obs_none():
-    return _NO_T
 '''
 
 
-def profile_slots(n_body: int, n_force: int) -> list[str]:
-    """Names of the cycle counters of a profiling build (``generate_source(profile=True)``):
-    per body group its kinematics and dynamics, per force-element group, the observers, the
-    RK4 driver in all; ``prof[i]`` accumulates cycles (:mod:`railmbs.core.cycles`)."""
-    out = [f"body_kin:{g}" for g in range(n_body)] + [f"body_dyn:{g}" for g in range(n_body)]
-    return out + [f"force:{g}" for g in range(n_force)] + ["observe", "total"]
+def profile_slots(body_types: Sequence[str], force_types: Sequence[str]) -> list[str]:
+    """Names of the cycle counters of a profiling build (``generate_source(profile=True)``), in
+    the order of ``prof``: per body group (type name) its kinematics and dynamics, per
+    force-element group, the observers, the RK4 driver in all; ``prof[i]`` accumulates cycles
+    (:mod:`railmbs.core.cycles`)."""
+    out = [f"body_kin:{b}" for b in body_types] + [f"body_dyn:{b}" for b in body_types]
+    return out + [f"force:{f}" for f in force_types] + ["observe", "total"]
 
 
 def generate_source(
@@ -422,7 +419,10 @@ def generate_source(
     if profile:
         lines.insert(3, "from railmbs.core.cycles import cycles as _cyc")
     nb, nf = len(body_groups), len(force_groups)
-    slot = {name: i for i, name in enumerate(profile_slots(nb, nf))}
+    # counter index of each group (the order of profile_slots)
+    slot = {f"body_kin:{g}": g for g in range(nb)} | {f"body_dyn:{g}": nb + g for g in range(nb)}
+    slot |= {f"force:{g}": 2 * nb + g for g in range(nf)}
+    slot |= {"observe": 2 * nb + nf, "total": 2 * nb + nf + 1}
 
     def tick(name: str) -> list[str]:
         if not profile:
@@ -449,6 +449,23 @@ def generate_source(
     args = ", ".join([head] + bargs + fargs + oargs)
     oargs_s = ", ".join(oargs) if oargs else "_none=0"
     oargs_call = ", ".join(oargs) if oargs else "0"
+    # the kernel calls (name, arguments), written once: the right-hand side and the observers
+    # below, and kernel_jobs (the precompile list) take the same argument expressions
+    kin = [
+        (f"_bk{g}", f"t, y, yd, B{g}I, B{g}F, mk_par, mk_pos, mk_rot, mk_vel, mk_omg")
+        for g in range(nb)
+    ]
+    force = [
+        (f"_fk{g}", f"t, F{g}I, F{g}F, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slow, aux")
+        for g in range(nf)
+    ]
+    dyn = [
+        (f"_bd{g}", f"t, y, yd, B{g}I, B{g}F, mk_par, mk_pos, mk_rot, mk_load, ydd")
+        for g in range(nb)
+    ]
+    obs_calls = [
+        (f"_ok{g}", f"t, dt, O{g}I, O{g}F, aux, slow, obs") for g in range(len(observer_groups))
+    ]
     lines += [
         "",
         "",
@@ -458,33 +475,38 @@ def generate_source(
         "    n = x.shape[0] // 2",
         "    y = x[:n]",
         "    yd = x[n:]",
+        "    ydd = xd[n:]",
     ]
     if profile:
         lines.append("    _c0 = _cyc()")
-    for g in range(len(body_groups)):
-        lines.append(f"    _bk{g}(t, y, yd, B{g}I, B{g}F, mk_par, mk_pos, mk_rot, mk_vel, mk_omg)")
-        lines += tick(f"body_kin:{g}")
+    for g, (fn, a) in enumerate(kin):
+        lines += [f"    {fn}({a})"] + tick(f"body_kin:{g}")
     lines.append("    mk_load[:, :] = 0.0")
-    for g in range(len(force_groups)):
-        lines.append(
-            f"    _fk{g}(t, F{g}I, F{g}F, mk_pos, mk_rot, mk_vel, mk_omg, mk_load, slow, aux)"
-        )
-        lines += tick(f"force:{g}")
-    lines.append("    ydd = xd[n:]")
-    for g in range(len(body_groups)):
-        lines.append(f"    _bd{g}(t, y, yd, B{g}I, B{g}F, mk_par, mk_pos, mk_rot, mk_load, ydd)")
-        lines += tick(f"body_dyn:{g}")
+    for g, (fn, a) in enumerate(force):
+        lines += [f"    {fn}({a})"] + tick(f"force:{g}")
+    for g, (fn, a) in enumerate(dyn):
+        lines += [f"    {fn}({a})"] + tick(f"body_dyn:{g}")
     lines += ["    for i in range(n):", "        xd[i] = yd[i]", ""]
     lines += [
         "",
         '@njit(cache=True, inline="always")',
         f"def observe(t, dt, x, aux, slow, obs, {oargs_s}):",
     ]
-    if observer_groups:
-        for g in range(len(observer_groups)):
-            lines.append(f"    _ok{g}(t, dt, O{g}I, O{g}F, aux, slow, obs)")
-    else:
-        lines.append("    return")
+    lines += [f"    {fn}({a})" for fn, a in obs_calls] or ["    return"]
+    lines += [
+        "",
+        "",
+        f"def kernel_jobs(t, dt, x, xd, obs, {args}):",
+        '    """(kernel, arguments) of every kernel call of the drivers, for',
+        '    railmbs.core.precompile: the argument types the drivers will pass."""',
+        "    n = x.shape[0] // 2",
+        "    y = x[:n]",
+        "    yd = x[n:]",
+        "    ydd = xd[n:]",
+        "    return [",
+    ]
+    lines += [f"        ({fn}, ({a},))," for fn, a in kin + force + dyn + obs_calls]
+    lines += ["    ]"]
     src = "\n".join(lines) + "\n"
     integrators = _TEMPLATE_INTEGRATORS
     if profile:

@@ -255,17 +255,9 @@ class CompiledModel:
         self.kernels = load_generated(self.source)
         #: profiling build: names of the cycle counters in :attr:`profile` (per group: body
         #: types, force-element types; observers; the RK4 driver in all), zeroed by the caller
-        self.profile_slots: list[str] = []
-        if profile:
-            names = profile_slots(len(bsrc), len(fsrc))
-            btypes, ftypes = list(groups_b), list(groups_f)
-            for i, n in enumerate(names):
-                kind, _, g = n.partition(":")
-                if kind in ("body_kin", "body_dyn"):
-                    names[i] = f"{kind}:{btypes[int(g)]}"
-                elif kind == "force":
-                    names[i] = f"force:{ftypes[int(g)]}"
-            self.profile_slots = names
+        self.profile_slots: list[str] = (
+            profile_slots(list(groups_b), list(groups_f)) if profile else []
+        )
         self.profile = np.zeros(len(self.profile_slots))
         self._args = (
             self.mk_par,
@@ -288,27 +280,7 @@ class CompiledModel:
         # kernels first (shallow, on two cores, railmbs.core.precompile), then the driver
         xd = np.zeros_like(self.x0)
         x = self.x0.copy()
-        n = self.n_dof
-        mk = (self.mk_par, self.mk_pos, self.mk_rot)
-        jobs = []
-        for g in range(len(bsrc)):
-            bi, bf = body_arrays[2 * g], body_arrays[2 * g + 1]
-            kin = (0.0, x[:n], x[n:], bi, bf, *mk, self.mk_vel, self.mk_omg)
-            dyn = (0.0, x[:n], x[n:], bi, bf, *mk, self.mk_load, xd[n:])
-            jobs += [(getattr(self.kernels, f"_bk{g}"), kin)]
-            jobs += [(getattr(self.kernels, f"_bd{g}"), dyn)]
-        for g in range(len(fsrc)):
-            fi, ff = force_arrays[2 * g], force_arrays[2 * g + 1]
-            args = (0.0, fi, ff, self.mk_pos, self.mk_rot, self.mk_vel, self.mk_omg)
-            jobs += [(getattr(self.kernels, f"_fk{g}"), (*args, self.mk_load, self.slow, self.aux))]
-        for g in range(len(osrc)):
-            oi, of = obs_arrays[2 * g], obs_arrays[2 * g + 1]
-            jobs += [
-                (
-                    getattr(self.kernels, f"_ok{g}"),
-                    (0.0, 0.0, oi, of, self.aux, self.slow, self.obs),
-                )
-            ]
+        jobs = self.kernels.kernel_jobs(0.0, 0.0, x, xd, self.obs, *self._args)
         self.precompiled = precompile(jobs)
         call_with_deep_stack(self.kernels.evaluate, 0.0, x, xd, *self._args)
         self.compile_s = time.perf_counter() - t_start
