@@ -19,6 +19,7 @@ from railmbs.core.deep_stack import call_with_deep_stack
 from railmbs.core.errors import InputError, NumericalInstabilityError
 from railmbs.core.precompile import precompile
 from railmbs.core.registry import registry
+from railmbs.core.specialise import binding_key, specialise
 
 
 def _qualname(fn: Any, where: str) -> tuple[str, str]:
@@ -27,6 +28,18 @@ def _qualname(fn: Any, where: str) -> tuple[str, str]:
     if not mod or not name or "<" in name:
         raise InputError(f"{where}: kernel must be a module-level @njit function, got {fn!r}")
     return mod, name
+
+
+def _group(etype: Any, type_name: str, params: Any, what: str) -> tuple[str, Any]:
+    """Group name and kernel of one element or observer: the type's kernel, specialised with
+    the callees the type names for these parameters (:mod:`railmbs.core.specialise`); elements
+    of one type with different callees form separate groups (``type[callee=...]``)."""
+    kernel = etype.kernel
+    callees = dict(getattr(etype, "callees", lambda p: {})(params) or {})
+    if not callees:
+        return type_name, kernel
+    where = f"{what} '{type_name}'"
+    return type_name + binding_key(callees, kernel), specialise(kernel, callees, where)
 
 
 def _stack(rows: list[np.ndarray], dtype, fill) -> np.ndarray:
@@ -180,6 +193,7 @@ class CompiledModel:
         # ---------------- force elements
         groups_f: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
         types_f: dict[str, Any] = {}
+        kernels_f: dict[str, Any] = {}
         self.aux_offsets: dict[str, int] = {}
         aux_n = 0
         memory: list[tuple[int, int]] = []
@@ -198,16 +212,19 @@ class CompiledModel:
             if n_mem > 0:
                 memory.append((aux_n + n_aux, n_mem))
             aux_n += n_aux + n_mem
-            groups_f.setdefault(el.type_name, []).append(
+            gkey, kern = _group(etype, el.type_name, el.params, "force element type")
+            groups_f.setdefault(gkey, []).append(
                 (np.asarray(ints, np.int64), np.asarray(floats, float))
             )
-            types_f[el.type_name] = etype
+            types_f[gkey] = etype
+            kernels_f[gkey] = kern
         self.aux = np.zeros(max(aux_n, 1))
         #: (start, length) of the kernels' working memory in ``aux`` (ForceElementType.n_memory)
         self.memory_ranges = np.array(memory, dtype=np.int64).reshape(-1, 2)
         # ---------------- observers
         groups_o: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
         types_o: dict[str, Any] = {}
+        kernels_o: dict[str, Any] = {}
         self.obs_offsets: dict[str, tuple[int, int]] = {}
         obs_n = 0
         for ob in vehicle.observers:
@@ -218,10 +235,12 @@ class CompiledModel:
             )
             self.obs_offsets[ob.name] = (obs_n, n_obs)
             obs_n += n_obs
-            groups_o.setdefault(ob.type_name, []).append(
+            gkey, kern = _group(otype, ob.type_name, ob.params, "observer type")
+            groups_o.setdefault(gkey, []).append(
                 (np.asarray(ints, np.int64), np.asarray(floats, float))
             )
-            types_o[ob.type_name] = otype
+            types_o[gkey] = otype
+            kernels_o[gkey] = kern
         self.obs = np.zeros(max(obs_n, 1))
         # ---------------- generated code
         bsrc, fsrc, osrc = [], [], []
@@ -240,13 +259,13 @@ class CompiledModel:
                 _stack([r[1] for r in rows], float, 0.0),
             ]
         for tname, rows in groups_f.items():
-            fsrc.append(_qualname(types_f[tname].kernel, f"force element type '{tname}'"))
+            fsrc.append(_qualname(kernels_f[tname], f"force element type '{tname}'"))
             force_arrays += [
                 _stack([r[0] for r in rows], np.int64, -1),
                 _stack([r[1] for r in rows], float, 0.0),
             ]
         for tname, rows in groups_o.items():
-            osrc.append(_qualname(types_o[tname].kernel, f"observer type '{tname}'"))
+            osrc.append(_qualname(kernels_o[tname], f"observer type '{tname}'"))
             obs_arrays += [
                 _stack([r[0] for r in rows], np.int64, -1),
                 _stack([r[1] for r in rows], float, 0.0),

@@ -111,6 +111,16 @@ class ForceElementType:
         """Number of auxiliary outputs this element writes into ``aux``."""
         return 0
 
+    def callees(self, params: Mapping[str, Any]) -> Mapping[str, Callable]:
+        """Compiled sub-kernels this element calls, ``global name -> @njit function``.
+
+        The kernel calls each through a module global (e.g. ``_tangential``); the core compiles
+        a specialised copy of the kernel with these bound (:mod:`railmbs.core.specialise`) and
+        groups the elements by it, so that a sub-kernel from any plugin runs in the compiled
+        loop. Default: none (the kernel as written).
+        """
+        return {}
+
     def n_memory(self, params: Mapping[str, Any]) -> int:
         """Floats of working memory the kernel keeps between its calls (default none).
 
@@ -146,7 +156,12 @@ class ObserverType:
     kernel: ClassVar[Callable | None] = None
 
     def n_obs(self, params: Mapping[str, Any]) -> int:
+        """Number of accumulator floats of one observer."""
         raise NotImplementedError
+
+    def callees(self, params: Mapping[str, Any]) -> Mapping[str, Callable]:
+        """Compiled sub-kernels (e.g. a wear law), as :meth:`ForceElementType.callees`."""
+        return {}
 
     def pack(
         self,
@@ -180,15 +195,30 @@ class SlowProcess:
 
 
 class TangentialContactModel:
-    """Tangential wheel-rail contact: creepages -> forces. Register via ``railmbs_contact_models``.
+    """Tangential wheel-rail contact: creepages -> forces. Register via ``railmbs_contact_models``
+    (``name -> class``; the class is called with the model's parameters as keywords, e.g. the
+    contact element's ``tangential_parameters``).
 
-    ``solve(a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson,
-    speed_m_s)`` returns a mapping with ``fx_n``, ``fy_n``, ``mz_n_m`` and
-    ``frictional_power_w`` (sign convention: forces on the wheel oppose creepage).
+    Compiled face: ``kernel`` is a module-level ``@njit`` function ::
+
+        kernel(a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson,
+               speed_m_s, par) -> (fx_n, fy_n, mz_n_m, frictional_power_w, slip_area_share)
+
+    with ``par`` the float array of :meth:`parameters`; the contact element calls it for every
+    patch in the compiled loop (:meth:`ForceElementType.callees`). Python face: ``solve`` with
+    the same inputs returns a mapping with ``fx_n``, ``fy_n``, ``mz_n_m`` and
+    ``frictional_power_w``. Sign convention: forces on the wheel oppose creepage (Kalker 1967);
+    creepages ``xi``, ``eta`` [-], spin ``phi_per_m`` [1/m], semi-axes [m], forces [N], moment
+    [N m], power [W].
     """
 
     name: ClassVar[str] = ""
     saturating: ClassVar[bool] = True
+    kernel: ClassVar[Callable | None] = None
+
+    def parameters(self) -> np.ndarray:
+        """Packed float parameters for ``kernel`` (may be empty)."""
+        return np.zeros(0)
 
     def solve(
         self,
@@ -203,6 +233,7 @@ class TangentialContactModel:
         poisson: float,
         speed_m_s: float,
     ) -> dict[str, float]:
+        """Forces on the wheel for one patch (see the class docstring)."""
         raise NotImplementedError
 
 

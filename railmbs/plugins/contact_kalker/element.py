@@ -64,21 +64,32 @@ from railmbs.core.interfaces import ForceElementType, Profile
 from . import geometry_record as gr
 from .creepage import N_OUT as N_CREEP
 from .creepage import OUT_DVN, OUT_ETA, OUT_PHI, OUT_SPEED, OUT_TX, OUT_TY, OUT_XI, creepages_nb
-from .fastsim import DEFAULT_NX, DEFAULT_NY, N_FIELD, fastsim_core
+from .fastsim import fastsim_contact_kernel
 from .geometry import ERR_NONFINITE, ERR_PENETRATION, contact_points_tracked
 from .geometry import N_MEMORY as N_SEARCH_MEMORY
 from .hertz import STEEL_E_PA, STEEL_POISSON, hertz_tabulated_kernel
-from .kalker_coefficients import flexibilities_nb
-from .linear import linear_kernel
-from .polach import polach_kernel
 from .radius_map import radius_deviation_nb
 
 MAX_POINTS = gr.MAX_POINTS
 N_GEOM = gr.N_GEOM
 TWO_PI = 2.0 * math.pi
 
-#: Tangential models and their integer codes in the packed table
-TANGENTIAL_MODELS = {"fastsim": 0, "linear": 1, "polach": 2}
+#: The tangential model's compiled kernel (contract of
+#: :class:`railmbs.core.interfaces.TangentialContactModel`): FASTSIM here; an element naming
+#: another registered model runs a copy of the kernel with this global bound to that model's
+#: kernel (:meth:`WheelRailContactType.callees`, :mod:`railmbs.core.specialise`).
+_tangential = fastsim_contact_kernel
+
+#: Legacy flat fields of the built-in models -> their constructor parameters
+LEGACY_TANGENTIAL_FIELDS = {
+    "fastsim_nx": ("fastsim", "nx"),
+    "fastsim_ny": ("fastsim", "ny"),
+    "elliptic_bound": ("fastsim", "elliptic_bound"),
+    "polach_k_a": ("polach", "k_a"),
+    "polach_k_s": ("polach", "k_s"),
+    "polach_friction_a": ("polach", "friction_a"),
+    "polach_friction_b_s_m": ("polach", "friction_b_s_m"),
+}
 
 #: Curvature sums below this are raised to it [1/m]: conformal contact lies outside Hertz's
 #: theory; the floor (relative radius 100 m) keeps the patch finite instead of failing.
@@ -114,16 +125,12 @@ H_DAMP = 19
 H_VMIN = 20
 H_MAP_Y0 = 21
 H_MAP_DY = 22
-H_KA = 23
-H_KS = 24
-H_FA = 25
-H_FB = 26
-N_HEAD = 27
+N_HEAD = 23
 
 # integer row
 I_WHEEL, I_RAIL, I_AUX, I_MAP, I_NPHI, I_NY = 0, 1, 2, 3, 4, 5
-I_MODEL, I_NX, I_NYF, I_ELL = 6, 7, 8, 9
-I_WB, I_NWB, I_WC, I_RB, I_NRB, I_RC = 10, 11, 12, 13, 14, 15
+I_TP, I_NTP = 6, 7  # the tangential model's parameters: offset and count in the float row
+I_WB, I_NWB, I_WC, I_RB, I_NRB, I_RC = 8, 9, 10, 11, 12, 13
 
 
 @njit(cache=True)
@@ -149,7 +156,6 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
     wr = work[39:42]
     fvec = work[42:45]
     cr = work[54 : 54 + N_CREEP]
-    field = np.empty((0, 0, N_FIELD))  # FASTSIM without field output
     for e in range(ei.shape[0]):
         c_start = cycles()
         w = ei[e, I_WHEEL]
@@ -243,14 +249,8 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
         nu = ef[e, H_NU]
         mu = ef[e, H_MU]
         alpha = ef[e, H_DAMP]
-        model = ei[e, I_MODEL]
-        nxf = ei[e, I_NX]
-        nyf = ei[e, I_NYF]
-        ell = ei[e, I_ELL] != 0
-        pka = ef[e, H_KA]
-        pks = ef[e, H_KS]
-        pfa = ef[e, H_FA]
-        pfb = ef[e, H_FB]
+        o = ei[e, I_TP]
+        tpar = ef[e, o : o + ei[e, I_NTP]]
         for i in range(npt):
             base = a0 + i * cp.N_FIELDS
             th = geo[i, gr.THETA_RAD]
@@ -312,19 +312,9 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
             speed = cr[OUT_SPEED]
             # ---- tangential problem
             c0 = cycles()
-            if model == 0:
-                l1, l2, l3 = flexibilities_nb(a_m, b_m, gmod, nu)
-                fx, fy, mz, pw_local, share = fastsim_core(
-                    a_m, b_m, xi, eta, sp, fn, mu, l1, l2, l3, speed, nxf, nyf, ell, field
-                )
-            elif model == 1:
-                fx, fy, mz, pw_local = linear_kernel(a_m, b_m, xi, eta, sp, fn, gmod, nu, speed)
-                share = 0.0
-            else:
-                fx, fy, mz, pw_local = polach_kernel(
-                    a_m, b_m, xi, eta, sp, fn, mu, gmod, nu, speed, pka, pks, pfa, pfb
-                )
-                share = 0.0
+            fx, fy, mz, pw_local, share = _tangential(
+                a_m, b_m, xi, eta, sp, fn, mu, gmod, nu, speed, tpar
+            )
             mem[M_CYC_TANGENTIAL] += cycles() - c0
             mem[M_PATCHES] += 1.0
             # ---- loads: force on the wheel at p, equal and opposite on the rail
@@ -383,18 +373,12 @@ _DEFAULTS: dict[str, Any] = {
     "radius_map_band_width_m": 0.02,
     "radius_map_y0_m": None,
     "tangential": "fastsim",
+    "tangential_parameters": None,
     "mu": 0.3,
     "young_pa": STEEL_E_PA,
     "poisson": STEEL_POISSON,
     "normal_damping_s_m": 0.0,
     "min_speed_m_s": 0.1,
-    "fastsim_nx": DEFAULT_NX,
-    "fastsim_ny": DEFAULT_NY,
-    "elliptic_bound": False,
-    "polach_k_a": 1.0,
-    "polach_k_s": 1.0,
-    "polach_friction_a": 1.0,
-    "polach_friction_b_s_m": 0.0,
 }
 
 
@@ -433,7 +417,7 @@ def _profile(where: str, key: str, value: Any, kind: str) -> Profile:
 _PAIR_FIELDS = ("inclination_rad", "gauge_m", "flange_back_m", "nominal_radius_m", "gauge_depth_m")
 _FLOAT_FIELDS = _PAIR_FIELDS + tuple(
     "taping_line_offset_m speed_m_s mu young_pa poisson normal_damping_s_m min_speed_m_s "
-    "radius_map_band_width_m polach_k_a polach_k_s polach_friction_a polach_friction_b_s_m".split()
+    "radius_map_band_width_m".split()
 )
 #: allowed ranges (lower, lower inclusive, upper, upper inclusive)
 _RANGES = {
@@ -443,10 +427,6 @@ _RANGES = {
     "radius_map_band_width_m": (0.0, False, math.inf, False),
     "poisson": (0.0, True, 0.5, False),
     "normal_damping_s_m": (0.0, True, math.inf, False),
-    "polach_k_a": (0.0, False, 1.0, True),
-    "polach_k_s": (0.0, False, 1.0, True),
-    "polach_friction_a": (0.0, False, 1.0, True),
-    "polach_friction_b_s_m": (0.0, True, math.inf, False),
 }
 
 
@@ -456,6 +436,55 @@ def _check_range(where: str, key: str, value: float) -> None:
     if not ok:
         span = f"{'[' if lo_in else '('}{lo:g}, {hi:g}{']' if hi_in else ')'}"
         raise InputError(f"{where}: field '{key}' must be in {span}, got {value!r}")
+
+
+def _tangential_model(where: str, p: Mapping[str, Any]) -> tuple[str, Any]:
+    """(name, instance) of the element's tangential model: a name registered through
+    ``railmbs_contact_models`` with its ``tangential_parameters`` (the legacy flat fields
+    ``fastsim_nx`` ... ``polach_friction_b_s_m`` still set the built-in models' ones)."""
+    from railmbs.core.registry import registry
+    from railmbs.core.specialise import kernel_location
+
+    name = p["tangential"]
+    reg = registry()
+    if not isinstance(name, str) or name not in reg.contact_models:
+        raise InputError(
+            f"{where}: field 'tangential' must be one of {sorted(reg.contact_models)}, got {name!r}"
+        )
+    given = p.get("tangential_parameters") or {}
+    if not isinstance(given, Mapping):
+        raise InputError(
+            f"{where}: field 'tangential_parameters' must be a table of the model's "
+            f"parameters, got {given!r}"
+        )
+    kwargs = dict(given)
+    for field, (model, key) in LEGACY_TANGENTIAL_FIELDS.items():
+        if field in p:
+            if model != name:
+                raise InputError(
+                    f"{where}: field '{field}' belongs to tangential model '{model}', not '{name}'"
+                )
+            kwargs.setdefault(key, p[field])
+    cls = reg.get("contact_models", name)
+    try:
+        model = cls(**kwargs) if isinstance(cls, type) else cls
+    except TypeError as exc:
+        raise InputError(f"{where}: field 'tangential_parameters' of '{name}': {exc}") from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    kern = getattr(type(model), "kernel", None)
+    if kern is None:
+        raise InputError(
+            f"{where}: tangential model '{name}' has no compiled kernel (field 'kernel' of "
+            "railmbs.core.interfaces.TangentialContactModel)"
+        )
+    kernel_location(kern, f"{where}: tangential model '{name}'")
+    par = np.asarray(model.parameters(), dtype=float).reshape(-1)
+    if not np.all(np.isfinite(par)):
+        raise InputError(
+            f"{where}: tangential model '{name}' has non-finite parameters {par.tolist()}"
+        )
+    return name, model
 
 
 class WheelRailContactType(ForceElementType):
@@ -470,10 +499,13 @@ class WheelRailContactType(ForceElementType):
     the marker's y axis, default 0); ``speed_m_s`` (vehicle speed V0 [m/s], required);
     ``radius_map`` (slow-state name or None), ``radius_map_n_phi`` (required with a map),
     ``radius_map_n_y`` (1), ``radius_map_band_width_m`` (0.02), ``radius_map_y0_m``
-    (-width/2); ``tangential`` ("fastsim", "linear", "polach"); ``mu`` (0.3), ``young_pa``
-    (2.1e11), ``poisson`` (0.28); ``normal_damping_s_m`` (Hunt-Crossley α [s/m], 0);
-    ``min_speed_m_s`` (0.1); ``fastsim_nx``, ``fastsim_ny``, ``elliptic_bound``;
-    ``polach_k_a``, ``polach_k_s``, ``polach_friction_a``, ``polach_friction_b_s_m``.
+    (-width/2); ``tangential`` (any model registered through ``railmbs_contact_models``:
+    "fastsim", "linear", "polach", a plugin's) and ``tangential_parameters`` (a table of the
+    model's parameters, e.g. ``{"nx": 20}``); ``mu`` (0.3), ``young_pa`` (2.1e11), ``poisson``
+    (0.28); ``normal_damping_s_m`` (Hunt-Crossley α [s/m], 0); ``min_speed_m_s`` (0.1); the
+    built-in models' parameters also as flat fields ``fastsim_nx``, ``fastsim_ny``,
+    ``elliptic_bound``, ``polach_k_a``, ``polach_k_s``, ``polach_friction_a``,
+    ``polach_friction_b_s_m``.
     """
 
     name = "wheel_rail_contact"
@@ -482,7 +514,7 @@ class WheelRailContactType(ForceElementType):
     passive = False
 
     def validate(self, params: Mapping[str, Any], where: str) -> dict[str, Any]:
-        unknown = set(params) - set(_DEFAULTS)
+        unknown = set(params) - set(_DEFAULTS) - set(LEGACY_TANGENTIAL_FIELDS)
         if unknown:
             raise InputError(
                 f"{where}: unknown field '{sorted(unknown)[0]}'; valid: {sorted(_DEFAULTS)}"
@@ -500,15 +532,7 @@ class WheelRailContactType(ForceElementType):
             out[key] = _num(where, key, p[key])
             if key in _RANGES:
                 _check_range(where, key, out[key])
-        if p["tangential"] not in TANGENTIAL_MODELS:
-            raise InputError(
-                f"{where}: field 'tangential' must be one of {sorted(TANGENTIAL_MODELS)}, got "
-                f"{p['tangential']!r}"
-            )
-        out["tangential"] = p["tangential"]
-        out["fastsim_nx"] = _int(where, "fastsim_nx", p["fastsim_nx"], 1)
-        out["fastsim_ny"] = _int(where, "fastsim_ny", p["fastsim_ny"], 1)
-        out["elliptic_bound"] = bool(p["elliptic_bound"])
+        out["tangential"], out["tangential_model"] = _tangential_model(where, p)
         # radius map
         rmap = p["radius_map"]
         out["radius_map"] = None
@@ -547,6 +571,10 @@ class WheelRailContactType(ForceElementType):
     def n_aux(self, params: Mapping[str, Any]) -> int:
         return N_AUX
 
+    def callees(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        """The tangential model's compiled kernel, bound to ``_tangential``."""
+        return {"_tangential": type(params["tangential_model"]).kernel}
+
     def n_memory(self, params: Mapping[str, Any]) -> int:
         """The tracked contact search's memory (:func:`.geometry.contact_points_tracked`) and
         the cycle counters of the step budget (``M_*``)."""
@@ -581,15 +609,13 @@ class WheelRailContactType(ForceElementType):
         n_y = params["radius_map_n_y"]
         head[H_MAP_Y0] = params["radius_map_y0_m"]
         head[H_MAP_DY] = params["radius_map_band_width_m"] / n_y
-        head[H_KA] = params["polach_k_a"]
-        head[H_KS] = params["polach_k_s"]
-        head[H_FA] = params["polach_friction_a"]
-        head[H_FB] = params["polach_friction_b_s_m"]
-        o_wb = N_HEAD
+        tpar = np.asarray(params["tangential_model"].parameters(), dtype=float).reshape(-1)
+        o_tp = N_HEAD
+        o_wb = o_tp + tpar.size
         o_wc = o_wb + wb.size
         o_rb = o_wc + wc.size
         o_rc = o_rb + rb.size
-        floats = np.concatenate([head, wb, wc.ravel(), rb, rc.ravel()])
+        floats = np.concatenate([head, tpar, wb, wc.ravel(), rb, rc.ravel()])
         name = params["radius_map"]
         moff = -1
         if name is not None:
@@ -599,10 +625,8 @@ class WheelRailContactType(ForceElementType):
                     f"slow states: {', '.join(slow_offsets) or '(none)'}"
                 )
             moff = int(slow_offsets[name])
-        model = TANGENTIAL_MODELS[params["tangential"]]
-        ell = 1 if params["elliptic_bound"] else 0
-        row = [markers[0], markers[1], aux_offset, moff, params["radius_map_n_phi"], n_y, model]
-        row += [params["fastsim_nx"], params["fastsim_ny"], ell]
+        row = [markers[0], markers[1], aux_offset, moff, params["radius_map_n_phi"], n_y]
+        row += [o_tp, tpar.size]
         row += [o_wb, wb.size, o_wc, o_rb, rb.size, o_rc]  # I_WB .. I_RC
         return np.array(row, dtype=np.int64), floats
 
@@ -692,7 +716,7 @@ __all__ = [
     "MAX_POINTS",
     "N_AUX",
     "N_EXTRA",
-    "TANGENTIAL_MODELS",
+    "LEGACY_TANGENTIAL_FIELDS",
     "WheelRailContactType",
     "add_wheel_rail_contact",
     "check_status",

@@ -315,6 +315,34 @@ def fastsim_kernel(
     )
 
 
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def fastsim_contact_kernel(
+    a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
+):
+    """FASTSIM under the compiled tangential-model contract
+    (:class:`railmbs.core.interfaces.TangentialContactModel`): ``par = [nx, ny, elliptic]``
+    (:meth:`Fastsim.parameters`). Returns ``(fx_n, fy_n, mz_n_m, frictional_power_w,
+    slip_area_share)``."""
+    l1, l2, l3 = flexibilities_nb(a_m, b_m, shear_modulus_pa, poisson)
+    return fastsim_core(
+        a_m,
+        b_m,
+        xi,
+        eta,
+        phi,
+        normal_force_n,
+        mu,
+        l1,
+        l2,
+        l3,
+        speed_m_s,
+        int(par[0]),
+        int(par[1]),
+        par[2] != 0.0,
+        np.empty((0, 0, N_FIELD)),
+    )
+
+
 class Fastsim(TangentialContactModel):
     """Kalker's FASTSIM (Kalker 1982) as a tangential contact model.
 
@@ -329,6 +357,7 @@ class Fastsim(TangentialContactModel):
     name: ClassVar[str] = "fastsim"
     saturating: ClassVar[bool] = True
     provides_spin_moment: ClassVar[bool] = True
+    kernel = fastsim_contact_kernel
 
     def __init__(self, nx: int = DEFAULT_NX, ny: int = DEFAULT_NY, elliptic_bound: bool = False):
         for field, value in (("nx", nx), ("ny", ny)):
@@ -337,6 +366,10 @@ class Fastsim(TangentialContactModel):
         self.nx = int(nx)
         self.ny = int(ny)
         self.elliptic_bound = bool(elliptic_bound)
+
+    def parameters(self) -> np.ndarray:
+        """``[nx, ny, elliptic (0/1)]`` for :func:`fastsim_contact_kernel`."""
+        return np.array([self.nx, self.ny, 1.0 if self.elliptic_bound else 0.0])
 
     def solve(
         self,

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+import numpy as np
 from numba import njit
 
 from railmbs.core.interfaces import TangentialContactModel
@@ -62,12 +63,30 @@ def linear_kernel(
     return fx, fy, mz, power
 
 
+@njit(cache=True)
+def linear_contact_kernel(
+    a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
+):
+    """:func:`linear_kernel` under the compiled tangential-model contract
+    (:class:`railmbs.core.interfaces.TangentialContactModel`; no parameters, ``mu`` unused,
+    slip-area share 0)."""
+    fx, fy, mz, pw = linear_kernel(
+        a_m, b_m, xi, eta, phi, normal_force_n, shear_modulus_pa, poisson, speed_m_s
+    )
+    return fx, fy, mz, pw, 0.0
+
+
 class LinearKalker(TangentialContactModel):
     """Kalker's linear creep-force law (Kalker 1967, 1990) as a tangential contact model."""
 
     name: ClassVar[str] = "linear"
     saturating: ClassVar[bool] = False
     provides_spin_moment: ClassVar[bool] = True
+    kernel = linear_contact_kernel
+
+    def parameters(self) -> np.ndarray:
+        """No parameters (an empty array)."""
+        return np.zeros(0)
 
     def solve(
         self,

@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
+import numpy as np
 from numba import njit
 
 from railmbs.core.errors import InputError
@@ -106,6 +107,20 @@ def polach_kernel(
     return fx, fy, 0.0, power
 
 
+@njit(cache=True)
+def polach_contact_kernel(
+    a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
+):
+    """:func:`polach_kernel` under the compiled tangential-model contract
+    (:class:`railmbs.core.interfaces.TangentialContactModel`): ``par = [k_a, k_s, friction_a,
+    friction_b_s_m]`` (:meth:`Polach.parameters`); slip-area share 0 (not computed)."""
+    fx, fy, mz, pw = polach_kernel(
+        a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s,
+        par[0], par[1], par[2], par[3],
+    )  # fmt: skip
+    return fx, fy, mz, pw, 0.0
+
+
 class Polach(TangentialContactModel):
     """Polach's creep-force method (Polach 1999, 2005) as a tangential contact model.
 
@@ -123,6 +138,7 @@ class Polach(TangentialContactModel):
     name: ClassVar[str] = "polach"
     saturating: ClassVar[bool] = True
     provides_spin_moment: ClassVar[bool] = False
+    kernel = polach_contact_kernel
 
     def __init__(
         self,
@@ -140,6 +156,10 @@ class Polach(TangentialContactModel):
         self.k_s = float(k_s)
         self.friction_a = float(friction_a)
         self.friction_b_s_m = float(friction_b_s_m)
+
+    def parameters(self) -> np.ndarray:
+        """``[k_a, k_s, friction_a, friction_b_s_m]`` for :func:`polach_contact_kernel`."""
+        return np.array([self.k_a, self.k_s, self.friction_a, self.friction_b_s_m])
 
     def solve(
         self,

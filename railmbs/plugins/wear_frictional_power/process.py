@@ -36,7 +36,7 @@ import numpy as np
 
 from railmbs.core.errors import InputError, NumericalInstabilityError
 from railmbs.core.interfaces import SlowProcess
-from railmbs.plugins.wear_frictional_power.observer import ensure_observer_type, n_accumulators
+from railmbs.plugins.wear_frictional_power.observer import TYPE_NAME, law_kernel, n_accumulators
 from railmbs.plugins.wear_frictional_power.out_of_roundness import (
     MAX_ORDER,
     harmonic_shape,
@@ -410,7 +410,7 @@ def add_wheel_wear(
     par = np.asarray(law_obj.parameters(), dtype=float).reshape(-1)
     if not np.all(np.isfinite(par)):
         raise InputError(f"{item}: wear law '{law_name}' has non-finite parameters {par.tolist()}")
-    type_name = ensure_observer_type(law_name)
+    kern = law_kernel(law_obj, law_name)
     if patch_semi_axis_m is not None:
         a = _number(item, "patch_semi_axis_m", patch_semi_axis_m)
         if not a > 0:
@@ -454,9 +454,11 @@ def add_wheel_wear(
         )
     obs_name = f"wheel_wear.{wheel_name}"
     observer = vehicle.observe(
-        type_name,
+        TYPE_NAME,
         obs_name,
         sources=[contact_element],
+        law=law_name,
+        law_kernel=kern,
         n_phi=n_phi,
         n_y=n_y,
         radius_m=float(radius_m),

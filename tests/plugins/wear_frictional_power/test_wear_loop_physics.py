@@ -557,8 +557,9 @@ def test_shifting_initial_out_of_roundness_shifts_the_wear_map(shift):
 
 
 def test_law_of_another_plugin_is_wired_by_name():
-    """A law registered by another plugin ('test-linear') gets its own generated observer;
-    steady rolling matches eq. 18 with its k."""
+    """A law registered by another plugin ('test-linear') runs in the compiled observer (a
+    copy of the observer kernel bound to the law's kernel); steady rolling matches eq. 18
+    with its k."""
     fx, xi, b = -4000.0, 1e-3, 5e-3
     sc = build_model(
         [entry(fx=fx, xi=xi, b=b)],
@@ -570,4 +571,5 @@ def test_law_of_another_plugin_is_wired_by_name():
     model, rec, map0 = run(sc)
     expected = 1e4 * 4 * 3e-9 * abs(V0 * fx * xi) / (RHO * 2 * b * V0)
     assert np.max(np.abs((map0 - rec.maps[-1]) / expected - 1.0)) < 1e-9
-    assert "wheel_wear.test-linear" in railmbs.registry().observers
+    group = [k for k in model.source.splitlines() if "import observe as _ok" in k]
+    assert len(group) == 1 and "railmbs_generated_" in group[0], group
