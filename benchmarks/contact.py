@@ -41,7 +41,7 @@ from railmbs.plugins.contact_kalker.fastsim import (
 )
 from railmbs.plugins.contact_kalker.fastsim_reference import classic_fastsim_numpy
 from railmbs.plugins.contact_kalker.hertz import ElasticMaterials, hertz_kernel
-from railmbs.plugins.contact_kalker.kalker_coefficients import flexibilities, kalker_coefficients
+from railmbs.rail.kalker import flexibilities, kalker_coefficients
 
 G, NU, V = 8.2e10, 0.28, 30.0
 

@@ -32,12 +32,12 @@ from numba import njit
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from railmbs.core import contact_patch as cp
 from railmbs.plugins.contact_kalker import element as wrc
 from railmbs.plugins.contact_kalker.fastsim import DEFAULT_NX, DEFAULT_NY, N_FIELD, fastsim_core
 from railmbs.plugins.contact_kalker.fastsim_reference import classic_fastsim_numpy
 from railmbs.plugins.contact_kalker.geometry import ContactGeometry, contact_minima_numpy
-from railmbs.plugins.contact_kalker.kalker_coefficients import flexibilities, flexibilities_nb
+from railmbs.rail import contact_patch as cp
+from railmbs.rail.kalker import flexibilities, flexibilities_nb
 
 V0 = 30.0
 R0 = 0.46

@@ -37,9 +37,9 @@ import numpy as np
 from numba import njit
 
 import railmbs
-from railmbs.core import contact_patch as cp
 from railmbs.core.hookspecs import hookimpl
 from railmbs.core.interfaces import ForceElementType
+from railmbs.rail import contact_patch as cp
 
 V0 = 71.1  # 256 km/h, the paper's §6.2 speed [m/s]
 R0 = 0.46  # nominal wheel radius [m]
@@ -143,7 +143,13 @@ class BenchContactType(ForceElementType):
 
     def pack(self, params, markers, aux_offset, slow_offsets):
         ints = np.array(
-            [markers[0], markers[1], aux_offset, slow_offsets[params["radius_map"]], N_PHI],
+            [
+                markers[0],
+                markers[1],
+                aux_offset,
+                slow_offsets[params["wheel_surface"].state_name],
+                N_PHI,
+            ],
             dtype=np.int64,
         )
         return ints, np.array([R0, HERTZ, 2e4, CREEP, MU, V0])
@@ -213,9 +219,10 @@ def build(with_wear: bool):
             deflection0=[0, 0, 0.5, 0, 0, 0],
             preload=[0, 0, m_body * g / 2, 0, 0, 0],
         )
-        map_name = f"radius_deviation_m.{side}"
-        v.add_slow_state(map_name, 2e-5 * np.cos(3 * (np.arange(N_PHI) + 0.5) * 2 * np.pi / N_PHI))
-        c = v.connect("bench_wheel_contact", wm, rail, radius_map=map_name, name=f"contact_{side}")
+        surface = railmbs.WheelSurface(side, N_PHI, radius_m=R0, order=3, amplitude_m=2e-5)
+        c = v.connect(
+            "bench_wheel_contact", wm, rail, wheel_surface=surface, name=f"contact_{side}"
+        )
         maps.append((side, c))
     # braking torque about y on the wheelset (creepage ~ 1e-3)
     v.connect(
@@ -227,9 +234,7 @@ def build(with_wear: bool):
     )
     if with_wear:
         for side, c in maps:
-            add_wheel_wear(
-                v, c, side, "krause-poll", n_phi=N_PHI, radius_m=R0, patch_semi_axis_m=None
-            )
+            add_wheel_wear(v, c, side, "krause-poll", patch_semi_axis_m=None)
     return v
 
 

@@ -1,11 +1,21 @@
 """railmbs: rail-vehicle multibody dynamics with flexible wheelsets, wheel-rail contact and wear.
 
-Public API
-----------
-``Vehicle``          assemble bodies, markers and force elements (SI units throughout)
-``registry()``       merged view of every plugin's contributions
-``hookimpl``         marker for plugin hook implementations
-``InputError``       bad input (one-line message naming item, field and value)
+Public API (docs/api.md); everything a user or a plugin author needs is importable from here:
+
+Assembly
+    ``Vehicle`` (bodies, markers, force elements, observers, slow states, builders via
+    ``Vehicle.add``), ``BuildContext``, ``Scenario``, ``WheelSurface``
+MBS interfaces (:mod:`railmbs.core.interfaces`)
+    ``BodyType``, ``ForceElementType``, ``ObserverType``, ``SlowProcess``, ``SharedState``,
+    ``Command``
+Rail contracts (:mod:`railmbs.rail`)
+    ``Profile``, ``TangentialContactModel``, ``WearLaw``, ``contact_patch``,
+    ``kalker_coefficients``, ``kalker_c_nb``
+Plugins
+    ``hookimpl``, ``hookspec``, ``registry()``, ``register_plugin``, ``unregister_plugin``
+Errors
+    ``InputError`` (bad input: one line naming item, field and value), ``PluginError``,
+    ``NumericalInstabilityError``, ``RailmbsError``
 """
 
 from __future__ import annotations
@@ -16,25 +26,52 @@ from railmbs.core.registry import register_plugin, registry, unregister_plugin
 
 __version__ = "0.1.0"
 
+#: lazily imported public names -> module (``import railmbs`` stays light: numba compiles only
+#: what a model uses)
+_LAZY = {
+    "Vehicle": "railmbs.core.vehicle",
+    "BuildContext": "railmbs.core.vehicle",
+    "Scenario": "railmbs.core.scenario",
+    "BodyType": "railmbs.core.interfaces",
+    "ForceElementType": "railmbs.core.interfaces",
+    "ObserverType": "railmbs.core.interfaces",
+    "SlowProcess": "railmbs.core.interfaces",
+    "SharedState": "railmbs.core.interfaces",
+    "Command": "railmbs.core.interfaces",
+    "Profile": "railmbs.rail.contracts",
+    "TangentialContactModel": "railmbs.rail.contracts",
+    "WearLaw": "railmbs.rail.contracts",
+    "WheelSurface": "railmbs.rail.wheel_surface",
+    "contact_patch": "railmbs.rail",
+    "kalker_coefficients": "railmbs.rail.kalker",
+    "kalker_c_nb": "railmbs.rail.kalker",
+}
+
 __all__ = [
     "InputError",
     "NumericalInstabilityError",
     "PluginError",
     "RailmbsError",
-    "Vehicle",
     "__version__",
     "hookimpl",
     "hookspec",
     "register_plugin",
     "registry",
     "unregister_plugin",
+    *sorted(_LAZY),
 ]
 
 
 def __getattr__(name: str):
-    # Lazy import keeps ``import railmbs`` light (numba compiles only what a model uses).
-    if name == "Vehicle":
-        from railmbs.core.vehicle import Vehicle
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'railmbs' has no attribute {name!r}")
+    import importlib
 
-        return Vehicle
-    raise AttributeError(f"module 'railmbs' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

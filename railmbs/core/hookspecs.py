@@ -86,7 +86,7 @@ def railmbs_contact_models() -> Mapping[str, Any]:
     -------
     Mapping[str, object]
         ``name -> model class``; tangential models follow
-        :class:`railmbs.core.interfaces.TangentialContactModel`.
+        :class:`railmbs.rail.contracts.TangentialContactModel`.
     """
 
 
@@ -97,7 +97,7 @@ def railmbs_wear_laws() -> Mapping[str, Any]:
     Returns
     -------
     Mapping[str, WearLaw]
-        ``name -> WearLaw`` class (:class:`railmbs.core.interfaces.WearLaw`), e.g.
+        ``name -> WearLaw`` class (:class:`railmbs.rail.contracts.WearLaw`), e.g.
         ``"krause-poll"``.
     """
 
@@ -149,4 +149,32 @@ def railmbs_studies() -> Mapping[str, Any]:
     Mapping[str, path or mapping]
         ``name -> study file (TOML path)`` or the parsed tables of one
         (:mod:`railmbs.core.sweep`).
+    """
+
+
+@hookspec
+def railmbs_builders() -> Mapping[str, Any]:
+    """Builders of composite parts, called by :meth:`railmbs.Vehicle.add`.
+
+    Returns
+    -------
+    Mapping[str, callable]
+        ``name -> builder(vehicle, *args, **kwargs)``: adds bodies, markers, force elements,
+        observers, slow states and slow processes (:meth:`railmbs.Vehicle.add_process`) to the
+        vehicle and returns the part the user works with, e.g. ``"flexible_body"`` (returns the
+        body), ``"wheel_wear"`` (returns the wear process). Bad input raises
+        :class:`railmbs.InputError` naming the builder and the field.
+    """
+
+
+@hookspec
+def railmbs_rotor_models() -> Mapping[str, Any]:
+    """Named rotor (wheelset) models for flexible bodies, e.g. ``"ice1-ba14"``.
+
+    Returns
+    -------
+    Mapping[str, callable]
+        ``name -> factory()`` returning a beam-level rotor geometry (turned into an SID by the
+        flexible-body plugin's FE and preprocessor, ``v.add("flexible_body", name,
+        rotor=...)``) or an SID directly.
     """

@@ -103,8 +103,15 @@ class ForceElementType:
     n_markers: ClassVar[int] = 2
     passive: ClassVar[bool] = False  #: True when the element can never add energy
 
-    def validate(self, params: Mapping[str, Any], where: str) -> dict[str, Any]:
-        """Check and normalise parameters; raise :class:`railmbs.InputError` naming the field."""
+    def validate(
+        self, params: Mapping[str, Any], where: str, context: Any = None
+    ) -> dict[str, Any]:
+        """Check and normalise parameters; raise :class:`railmbs.InputError` naming the field.
+
+        ``context`` is the :class:`~railmbs.core.vehicle.BuildContext` (vehicle speed, gravity,
+        slow states) when the element is connected to a vehicle; a type whose ``validate``
+        takes only ``(params, where)`` is called without it.
+        """
         return dict(params)
 
     def n_aux(self, params: Mapping[str, Any]) -> int:
@@ -173,6 +180,24 @@ class ObserverType:
         raise NotImplementedError
 
 
+class SharedState:
+    """A slow state with one owner, shared by reference between elements, observers and slow
+    processes (e.g. a wheel surface, :class:`railmbs.rail.WheelSurface`).
+
+    An object with ``state_name`` (str) and ``declare(vehicle)`` passed as a parameter value to
+    :meth:`~railmbs.core.vehicle.Vehicle.connect` or :meth:`~railmbs.core.vehicle.Vehicle.observe`
+    is declared on the vehicle by the core before the type validates its parameters; it adds
+    its slow state once (``vehicle.add_slow_state(name, initial, owner=self)``) and refuses a
+    conflicting second owner, so that every user of the state sees one layout.
+    """
+
+    state_name: str = ""
+
+    def declare(self, vehicle: Any) -> np.ndarray:
+        """Add the state to ``vehicle`` (once) and return its array."""
+        raise NotImplementedError
+
+
 class SlowProcess:
     """A process on the slow time scale (paper §5.2, Fig. 10), e.g. wheel wear.
 
@@ -191,107 +216,4 @@ class SlowProcess:
         context: Mapping[str, Any],
     ) -> dict[str, float]:
         """Update slow states; return scalar diagnostics to store per window."""
-        raise NotImplementedError
-
-
-class TangentialContactModel:
-    """Tangential wheel-rail contact: creepages -> forces. Register via ``railmbs_contact_models``
-    (``name -> class``; the class is called with the model's parameters as keywords, e.g. the
-    contact element's ``tangential_parameters``).
-
-    Compiled face: ``kernel`` is a module-level ``@njit`` function ::
-
-        kernel(a_m, b_m, xi, eta, phi_per_m, normal_force_n, mu, shear_modulus_pa, poisson,
-               speed_m_s, par) -> (fx_n, fy_n, mz_n_m, frictional_power_w, slip_area_share)
-
-    with ``par`` the float array of :meth:`parameters`; the contact element calls it for every
-    patch in the compiled loop (:meth:`ForceElementType.callees`). Python face: ``solve`` with
-    the same inputs returns a mapping with ``fx_n``, ``fy_n``, ``mz_n_m`` and
-    ``frictional_power_w``. Sign convention: forces on the wheel oppose creepage (Kalker 1967);
-    creepages ``xi``, ``eta`` [-], spin ``phi_per_m`` [1/m], semi-axes [m], forces [N], moment
-    [N m], power [W].
-    """
-
-    name: ClassVar[str] = ""
-    saturating: ClassVar[bool] = True
-    kernel: ClassVar[Callable | None] = None
-
-    def parameters(self) -> np.ndarray:
-        """Packed float parameters for ``kernel`` (may be empty)."""
-        return np.zeros(0)
-
-    def solve(
-        self,
-        a_m: float,
-        b_m: float,
-        xi: float,
-        eta: float,
-        phi_per_m: float,
-        normal_force_n: float,
-        mu: float,
-        shear_modulus_pa: float,
-        poisson: float,
-        speed_m_s: float,
-    ) -> dict[str, float]:
-        """Forces on the wheel for one patch (see the class docstring)."""
-        raise NotImplementedError
-
-
-class WearLaw:
-    """A wear law: contact-patch record -> mass-loss rate [kg/s]. Register via ``railmbs_wear_laws``.
-
-    ``kernel(patch, par) -> float`` is a module-level ``@njit`` function of one patch record
-    (:mod:`railmbs.core.contact_patch`) and a float parameter array; ``regime_kernel(patch,
-    par) -> int`` names the wear regime by index into ``regimes``.
-    """
-
-    name: ClassVar[str] = ""
-    kernel: ClassVar[Callable | None] = None
-    regime_kernel: ClassVar[Callable | None] = None
-    regimes: ClassVar[Sequence[str]] = ()
-
-    def parameters(self) -> np.ndarray:
-        """Packed parameters for the kernel."""
-        raise NotImplementedError
-
-    def mass_loss_rate(self, patch: np.ndarray) -> float:
-        """Python reference implementation [kg/s] (used by the contract tests)."""
-        raise NotImplementedError
-
-
-class Profile:
-    """A wheel or rail profile in its own frame: lateral coordinate y [m] -> height z [m].
-
-    Convention: y across the profile (positive towards the field side for the right wheel/rail),
-    z the profile height (positive upwards for rails, i.e. the running surface; for wheels the
-    radius deviation from the tape circle, positive away from the axle). Concrete classes live in
-    the ``profiles`` plugin; contact models use only this interface.
-
-    Attributes
-    ----------
-    name : str
-    kind : str
-        ``"wheel"`` or ``"rail"``.
-    y_range_m : tuple of float
-        Valid lateral range [m].
-    """
-
-    name: str = ""
-    kind: str = ""
-    y_range_m: tuple[float, float] = (0.0, 0.0)
-
-    def height(self, y_m):
-        """Height z(y) [m]."""
-        raise NotImplementedError
-
-    def slope(self, y_m):
-        """dz/dy [-]."""
-        raise NotImplementedError
-
-    def curvature(self, y_m):
-        """Signed curvature z'' / (1 + z'^2)^1.5 [1/m]."""
-        raise NotImplementedError
-
-    def spline_arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """Breakpoints [m] and cubic coefficients (n-1, 4) for compiled evaluation."""
         raise NotImplementedError

@@ -33,6 +33,8 @@ KINDS: dict[str, str] = {
     "cli_commands": "railmbs_cli_commands",
     "result_metrics": "railmbs_result_metrics",
     "studies": "railmbs_studies",
+    "builders": "railmbs_builders",
+    "rotor_models": "railmbs_rotor_models",
 }
 
 _lock = threading.Lock()
@@ -136,7 +138,8 @@ class Registry:
     """The merged view of every plugin's contributions.
 
     Attributes ``profiles``, ``body_types``, ``force_elements``, ``contact_models``,
-    ``wear_laws``, ``scenarios``, ``cli_commands``, ``result_metrics`` and ``studies`` are
+    ``wear_laws``, ``scenarios``, ``cli_commands``, ``result_metrics``, ``studies``,
+    ``builders`` and ``rotor_models`` are
     read-only mappings ``name -> object``.
     """
 
@@ -195,6 +198,8 @@ class Registry:
     cli_commands: Mapping[str, Any]
     result_metrics: Mapping[str, Any]
     studies: Mapping[str, Any]
+    builders: Mapping[str, Any]
+    rotor_models: Mapping[str, Any]
 
     def owner(self, kind: str, name: str) -> str:
         """Name of the plugin that contributed ``name`` of ``kind``."""

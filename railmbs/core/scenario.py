@@ -54,7 +54,8 @@ class Scenario:
         Registered scenario name.
     vehicle : Vehicle
     processes : list of SlowProcess
-        Run once per window, in order.
+        Run once per window, in order; by default the vehicle's own
+        (:attr:`railmbs.Vehicle.processes`, filled by builders such as ``"wheel_wear"``).
     window_s : float
         Length of one window of fast dynamics [s] (e.g. n-bar wheel revolutions).
     windows : int
@@ -89,6 +90,10 @@ class Scenario:
     report: Callable[[Any], dict[str, Any]] | None = None
     settle_s: float = 0.0
     equilibrium: dict[str, Any] | None = None
+
+    def __post_init__(self) -> None:
+        if not self.processes:
+            self.processes = list(getattr(self.vehicle, "processes", []))
 
     def spec(self) -> dict[str, Any]:
         """JSON-serialisable recipe to rebuild this scenario (stored in results)."""

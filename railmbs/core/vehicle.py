@@ -180,6 +180,10 @@ class Vehicle:
         self.elements: list[ForceElement] = []
         self.observers: list[Observer] = []
         self.slow_states: dict[str, np.ndarray] = {}
+        self._slow_owners: dict[str, Any] = {}
+        #: slow processes (:class:`railmbs.core.interfaces.SlowProcess`) run by the slow loop
+        #: after every window; builders (:meth:`add`) append theirs here
+        self.processes: list[Any] = []
         self.metadata: dict[str, Any] = {}
         self.track = Body(self, "track", "ground", is_ground=True, free_mask=(False,) * 6)
         self.track.add_marker("origin")
@@ -320,7 +324,8 @@ class Vehicle:
                 raise InputError(f"{where}: {m!r} is not a marker of vehicle '{self.name}'")
         if any(e.name == name for e in self.elements):
             raise InputError(f"{where}: name exists already")
-        clean = etype.validate(params, where)
+        self._declare_shared(params)
+        clean = _validate(etype, params, where, BuildContext(self))
         el = ForceElement(type_name, tuple(markers), clean, name)
         self.elements.append(el)
         return el
@@ -334,17 +339,69 @@ class Vehicle:
         registry().get("observers", type_name)
         if any(o.name == name for o in self.observers):
             raise InputError(f"observer '{name}': name exists already")
+        self._declare_shared(params)
         obs = Observer(type_name, name, dict(params), tuple(sources))
         self.observers.append(obs)
         return obs
 
-    def add_slow_state(self, name: str, initial: Any) -> np.ndarray:
-        """Declare a slow state (named float array that kernels read and slow processes write)."""
+    def add_slow_state(self, name: str, initial: Any, owner: Any = None) -> np.ndarray:
+        """Declare a slow state (named float array that kernels read and slow processes write).
+
+        ``owner`` (optional) is the object that defines the state's layout, e.g. a wheel
+        surface (:meth:`slow_state_owner`); a state can be declared only once.
+        """
+        if name in self.slow_states:
+            raise InputError(
+                f"vehicle '{self.name}': slow state '{name}' exists already"
+                + (
+                    f" (declared by {self._slow_owners[name]!r})"
+                    if name in self._slow_owners
+                    else ""
+                )
+            )
         arr = np.array(initial, dtype=float).reshape(-1)
         if not np.all(np.isfinite(arr)):
             raise InputError(f"slow state '{name}': initial values must be finite")
         self.slow_states[name] = arr
+        if owner is not None:
+            self._slow_owners[name] = owner
         return arr
+
+    def slow_state_owner(self, name: str) -> Any:
+        """The object that declared slow state ``name`` (None if none or no owner)."""
+        return self._slow_owners.get(name)
+
+    def _declare_shared(self, params: Mapping[str, Any]) -> None:
+        """Declare the shared slow states handed to an element or observer: every parameter
+        value with a ``declare(vehicle)`` method (:class:`railmbs.core.interfaces.SharedState`,
+        e.g. a wheel surface) is declared on this vehicle (once; the object checks conflicts)."""
+        for value in params.values():
+            declare = getattr(value, "declare", None)
+            if callable(declare) and hasattr(value, "state_name"):
+                declare(self)
+
+    # ------------------------------------------------------------------ builders
+    def add(self, kind: str, *args: Any, **kwargs: Any) -> Any:
+        """Build a composite part by a registered builder (hook ``railmbs_builders``).
+
+        ``v.add("flexible_body", "wheelset", sid, ...)``, ``v.add("wheel_wear", contact,
+        law="krause-poll")``: the builder adds bodies, markers, elements, observers, slow states
+        and slow processes (into :attr:`processes`) to this vehicle and returns the main part.
+        ``railmbs plugins`` lists the builders; errors name the builder and the field.
+        """
+        from railmbs.core.registry import registry
+
+        builder = registry().get("builders", kind)
+        return builder(self, *args, **kwargs)
+
+    def add_process(self, process: Any) -> Any:
+        """Append a slow process (run by the slow loop after every window); returns it."""
+        if not callable(getattr(process, "update", None)):
+            raise InputError(
+                f"vehicle '{self.name}': {process!r} is not a slow process (no update method)"
+            )
+        self.processes.append(process)
+        return process
 
     def compile(self, **options: Any):
         """Compile into flat arrays and numba kernels; returns a :class:`CompiledModel`."""
@@ -377,5 +434,43 @@ class Vehicle:
         }
 
 
-__all__ = ["Body", "ForceElement", "Marker", "Observer", "Vehicle"]
+class BuildContext:
+    """What a type sees of the vehicle it is built into (``validate(params, where, context)``).
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+        The vehicle being assembled.
+    speed_m_s : float
+        Vehicle speed V0 [m/s].
+    gravity_m_s2 : float
+        Gravity [m/s^2].
+    slow_states : Mapping[str, ndarray]
+        Slow states declared so far (read-only view).
+    """
+
+    def __init__(self, vehicle: Vehicle):
+        from types import MappingProxyType
+
+        self.vehicle = vehicle
+        self.speed_m_s = vehicle.speed_m_s
+        self.gravity_m_s2 = vehicle.gravity_m_s2
+        self.slow_states = MappingProxyType(vehicle.slow_states)
+
+
+def _validate(etype: Any, params: Mapping[str, Any], where: str, context: BuildContext):
+    """``etype.validate`` with the build context when it takes one (a third parameter)."""
+    import inspect
+
+    fn = etype.validate
+    try:
+        takes_context = len(inspect.signature(fn).parameters) >= 3
+    except (TypeError, ValueError):
+        takes_context = False
+    if takes_context:
+        return fn(params, where, context)
+    return fn(params, where)
+
+
+__all__ = ["Body", "BuildContext", "ForceElement", "Marker", "Observer", "Vehicle"]
 _ = Mapping

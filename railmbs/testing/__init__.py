@@ -238,7 +238,7 @@ def __getattr__(name: str):
 
         return getattr(wear_laws, name)
     if name == "check_tangential_model":
-        from railmbs.plugins.contact_kalker.testing import check_tangential_model
+        from railmbs.testing.tangential_models import check_tangential_model
 
         return check_tangential_model
     raise AttributeError(name)

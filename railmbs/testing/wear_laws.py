@@ -1,6 +1,6 @@
 """Contract checks for wear laws and a builder of consistent contact-patch records.
 
-:func:`check_wear_law` verifies that a :class:`~railmbs.core.interfaces.WearLaw` behaves as the
+:func:`check_wear_law` verifies that a :class:`~railmbs.rail.contracts.WearLaw` behaves as the
 slow-time-scale loop assumes:
 
 * the compiled ``kernel`` and ``regime_kernel`` run on a record and the packed parameters;
@@ -21,8 +21,8 @@ import math
 
 import numpy as np
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.errors import InputError
+from railmbs.rail import contact_patch as cp
 
 _REL = 1e-9
 

@@ -34,3 +34,22 @@ def railmbs_force_elements():
     from railmbs.plugins.bodies_flexible.spin_drive import SpinDriveType
 
     return {"spin_drive": SpinDriveType()}
+
+
+@hookimpl
+def railmbs_builders():
+    from railmbs.plugins.bodies_flexible.builders import BUILDERS
+
+    return dict(BUILDERS)
+
+
+@hookimpl
+def railmbs_rotor_models():
+    from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
+
+    def solid():  # scikit-fem imported only when the solid model is used
+        from railmbs.plugins.bodies_flexible.solid_wheelset import ice1_ba14_solid_sid
+
+        return ice1_ba14_solid_sid()
+
+    return {**BUILTIN_MODELS, "ice1-ba14-solid": solid}

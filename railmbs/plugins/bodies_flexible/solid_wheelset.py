@@ -163,7 +163,14 @@ def solid_wheelset_sid(
     )
 
 
+def ice1_ba14_solid_sid():
+    """Rotor model ``"ice1-ba14-solid"``: the SID of the solid FE ICE 1 wheelset (medium mesh,
+    the paper's modes; needs scikit-fem)."""
+    return solid_wheelset_sid(build_solid_wheelset())
+
+
 __all__ = [
+    "ice1_ba14_solid_sid",
     "CentrePoint",
     "ICE1_SOLID_SECTION",
     "SolidWheelset",

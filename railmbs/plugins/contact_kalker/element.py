@@ -3,11 +3,11 @@
 Between a **wheel marker** and a **rail marker** the element runs the whole contact chain in
 one compiled kernel: relative pose and velocities (paper Fig. 6: ``r^a, γ^a, v^a, ω^a``) →
 contact-point search (:func:`.geometry.contact_points`) with the radius deviation ``Δr(φ)`` of
-the wheel at the contact (§4.2, Fig. 7, :mod:`.radius_map`) → Hertz normal force from the
+the wheel at the contact (§4.2, Fig. 7, :mod:`railmbs.rail.wheel_surface`) → Hertz normal force from the
 penetration (:mod:`.hertz`) → creepages (:mod:`.creepage`) → tangential model (FASTSIM by
 default, Kalker's linear theory or Polach) → forces and moments on both markers. Every possible
 contact point (up to ``MAX_POINTS``: tread, flange, ...) gets its own patch and writes a
-contact-patch record (:mod:`railmbs.core.contact_patch`) into the element's auxiliary outputs.
+contact-patch record (:mod:`railmbs.rail.contact_patch`) into the element's auxiliary outputs.
 
 Markers
 -------
@@ -26,7 +26,7 @@ Markers
 Angular position on the wheel: the wheel-fixed angle of the material point in contact is
 ``φ = β + θ`` (β the spin of the wheel marker about its y axis relative to the non-spinning
 frame, θ the position of the point on the wheel circle from the geometric search), measured
-from the marker's ``-z`` towards ``+x`` — the convention of :mod:`.radius_map`.
+from the marker's ``-z`` towards ``+x`` — the convention of :mod:`railmbs.rail.wheel_surface`.
 
 Contact point: midway between the rail surface point and the (penetrating) wheel surface
 point, ``p = p_rail - δ n / 2`` — bodies of equal elastic constants share the approach equally
@@ -39,7 +39,7 @@ Hunt-Crossley damping ``N = N_H(δ) (1 + α δ̇)`` (Hunt & Crossley, J. Appl. M
 uses Δr at the angle β and each point is corrected to first order for Δr at its own angle
 ``β + θ_i`` (and lateral strip): ``δ_i += (Δr_i - Δr_ref) (-e_r · n)``.
 
-Records: see :data:`railmbs.core.contact_patch.FIELD_NAMES`. ``frictional_power_w`` is the
+Records: see :data:`railmbs.rail.contact_patch.FIELD_NAMES`. ``frictional_power_w`` is the
 paper's ``P_R = |F · ν|`` (§5.1, eq. 14): tangential forces times rigid slip without spin,
 ``|V (F_x ξ + F_y η)|``; ``frictional_power_local_w`` is FASTSIM's ``Σ traction × slip``
 (spin included; the creep-force laws give their rate of work). After the records,
@@ -56,10 +56,12 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.cycles import cycles
 from railmbs.core.errors import InputError
-from railmbs.core.interfaces import ForceElementType, Profile
+from railmbs.core.interfaces import ForceElementType
+from railmbs.rail import contact_patch as cp
+from railmbs.rail.contracts import Profile
+from railmbs.rail.wheel_surface import WheelSurface, radius_deviation_nb
 
 from . import geometry_record as gr
 from .creepage import N_OUT as N_CREEP
@@ -68,14 +70,13 @@ from .fastsim import fastsim_contact_kernel
 from .geometry import ERR_NONFINITE, ERR_PENETRATION, contact_points_tracked
 from .geometry import N_MEMORY as N_SEARCH_MEMORY
 from .hertz import STEEL_E_PA, STEEL_POISSON, hertz_tabulated_kernel
-from .radius_map import radius_deviation_nb
 
 MAX_POINTS = gr.MAX_POINTS
 N_GEOM = gr.N_GEOM
 TWO_PI = 2.0 * math.pi
 
 #: The tangential model's compiled kernel (contract of
-#: :class:`railmbs.core.interfaces.TangentialContactModel`): FASTSIM here; an element naming
+#: :class:`railmbs.rail.contracts.TangentialContactModel`): FASTSIM here; an element naming
 #: another registered model runs a copy of the kernel with this global bound to that model's
 #: kernel (:meth:`WheelRailContactType.callees`, :mod:`railmbs.core.specialise`).
 _tangential = fastsim_contact_kernel
@@ -367,11 +368,7 @@ _DEFAULTS: dict[str, Any] = {
     "gauge_depth_m": 0.014,
     "taping_line_offset_m": 0.0,
     "speed_m_s": None,
-    "radius_map": None,
-    "radius_map_n_phi": None,
-    "radius_map_n_y": 1,
-    "radius_map_band_width_m": 0.02,
-    "radius_map_y0_m": None,
+    "wheel_surface": None,
     "tangential": "fastsim",
     "tangential_parameters": None,
     "mu": 0.3,
@@ -416,15 +413,13 @@ def _profile(where: str, key: str, value: Any, kind: str) -> Profile:
 
 _PAIR_FIELDS = ("inclination_rad", "gauge_m", "flange_back_m", "nominal_radius_m", "gauge_depth_m")
 _FLOAT_FIELDS = _PAIR_FIELDS + tuple(
-    "taping_line_offset_m speed_m_s mu young_pa poisson normal_damping_s_m min_speed_m_s "
-    "radius_map_band_width_m".split()
+    "taping_line_offset_m speed_m_s mu young_pa poisson normal_damping_s_m min_speed_m_s".split()
 )
 #: allowed ranges (lower, lower inclusive, upper, upper inclusive)
 _RANGES = {
     "mu": (0.0, False, math.inf, False),
     "young_pa": (0.0, False, math.inf, False),
     "min_speed_m_s": (0.0, False, math.inf, False),
-    "radius_map_band_width_m": (0.0, False, math.inf, False),
     "poisson": (0.0, True, 0.5, False),
     "normal_damping_s_m": (0.0, True, math.inf, False),
 }
@@ -476,7 +471,7 @@ def _tangential_model(where: str, p: Mapping[str, Any]) -> tuple[str, Any]:
     if kern is None:
         raise InputError(
             f"{where}: tangential model '{name}' has no compiled kernel (field 'kernel' of "
-            "railmbs.core.interfaces.TangentialContactModel)"
+            "railmbs.rail.contracts.TangentialContactModel)"
         )
     kernel_location(kern, f"{where}: tangential model '{name}'")
     par = np.asarray(model.parameters(), dtype=float).reshape(-1)
@@ -496,10 +491,10 @@ class WheelRailContactType(ForceElementType):
     or profile objects, default S1002 on UIC60); ``inclination_rad``, ``gauge_m``,
     ``flange_back_m``, ``nominal_radius_m``, ``gauge_depth_m`` (the pair's placement, default
     1:40, 1.435 m, 1.360 m, 0.46 m, 0.014 m); ``taping_line_offset_m`` [m] (taping line along
-    the marker's y axis, default 0); ``speed_m_s`` (vehicle speed V0 [m/s], required);
-    ``radius_map`` (slow-state name or None), ``radius_map_n_phi`` (required with a map),
-    ``radius_map_n_y`` (1), ``radius_map_band_width_m`` (0.02), ``radius_map_y0_m``
-    (-width/2); ``tangential`` (any model registered through ``railmbs_contact_models``:
+    the marker's y axis, default 0); ``speed_m_s`` (vehicle speed V0 [m/s], default the
+    vehicle's); ``wheel_surface`` (a :class:`railmbs.WheelSurface` whose radius map Δr(φ, y)
+    the contact reads, declared on the vehicle by the core; None: a round wheel);
+    ``tangential`` (any model registered through ``railmbs_contact_models``:
     "fastsim", "linear", "polach", a plugin's) and ``tangential_parameters`` (a table of the
     model's parameters, e.g. ``{"nx": 20}``); ``mu`` (0.3), ``young_pa`` (2.1e11), ``poisson``
     (0.28); ``normal_damping_s_m`` (Hunt-Crossley α [s/m], 0); ``min_speed_m_s`` (0.1); the
@@ -513,7 +508,9 @@ class WheelRailContactType(ForceElementType):
     n_markers = 2
     passive = False
 
-    def validate(self, params: Mapping[str, Any], where: str) -> dict[str, Any]:
+    def validate(
+        self, params: Mapping[str, Any], where: str, context: Any = None
+    ) -> dict[str, Any]:
         unknown = set(params) - set(_DEFAULTS) - set(LEGACY_TANGENTIAL_FIELDS)
         if unknown:
             raise InputError(
@@ -522,38 +519,23 @@ class WheelRailContactType(ForceElementType):
         p = {**_DEFAULTS, **dict(params)}
         if p["side"] not in ("right", "left"):
             raise InputError(f"{where}: field 'side' must be 'right' or 'left', got {p['side']!r}")
+        if p["speed_m_s"] is None and context is not None:
+            p["speed_m_s"] = context.speed_m_s  # the vehicle speed V0
         if p["speed_m_s"] is None:
-            raise InputError(
-                f"{where}: missing field 'speed_m_s' (the vehicle speed V0; "
-                "add_wheel_rail_contact() fills it in)"
-            )
+            raise InputError(f"{where}: missing field 'speed_m_s' (the vehicle speed V0)")
         out: dict[str, Any] = {"side": p["side"]}
         for key in _FLOAT_FIELDS:
             out[key] = _num(where, key, p[key])
             if key in _RANGES:
                 _check_range(where, key, out[key])
         out["tangential"], out["tangential_model"] = _tangential_model(where, p)
-        # radius map
-        rmap = p["radius_map"]
-        out["radius_map"] = None
-        out["radius_map_n_phi"] = 0
-        out["radius_map_n_y"] = 1
-        if rmap not in (None, ""):
-            if not isinstance(rmap, str):
-                raise InputError(
-                    f"{where}: field 'radius_map' must be a slow-state name, got {rmap!r}"
-                )
-            if p["radius_map_n_phi"] is None:
-                raise InputError(
-                    f"{where}: field 'radius_map_n_phi' is required with radius_map {rmap!r} "
-                    "(add_wheel_rail_contact() fills it in)"
-                )
-            out["radius_map"] = rmap
-            out["radius_map_n_phi"] = _int(where, "radius_map_n_phi", p["radius_map_n_phi"], 1)
-            out["radius_map_n_y"] = _int(where, "radius_map_n_y", p["radius_map_n_y"], 1)
-        width = out["radius_map_band_width_m"]
-        y0 = p["radius_map_y0_m"]
-        out["radius_map_y0_m"] = -0.5 * width if y0 is None else _num(where, "radius_map_y0_m", y0)
+        # the wheel surface (radius map Δr(φ, y)) read at the contact, if any
+        ws = p["wheel_surface"]
+        if ws is not None and not isinstance(ws, WheelSurface):
+            raise InputError(
+                f"{where}: field 'wheel_surface' must be a railmbs.WheelSurface, got {ws!r}"
+            )
+        out["wheel_surface"] = ws
         # profiles and their placement
         from railmbs.plugins.profiles.pair import WheelRailPair
 
@@ -570,6 +552,10 @@ class WheelRailContactType(ForceElementType):
 
     def n_aux(self, params: Mapping[str, Any]) -> int:
         return N_AUX
+
+    def n_patch_records(self, params: Mapping[str, Any]) -> int:
+        """Contact-patch records at the start of the outputs (one per possible point)."""
+        return MAX_POINTS
 
     def callees(self, params: Mapping[str, Any]) -> dict[str, Any]:
         """The tangential model's compiled kernel, bound to ``_tangential``."""
@@ -606,9 +592,10 @@ class WheelRailContactType(ForceElementType):
         head[H_V0] = params["speed_m_s"]
         head[H_DAMP] = params["normal_damping_s_m"]
         head[H_VMIN] = params["min_speed_m_s"]
-        n_y = params["radius_map_n_y"]
-        head[H_MAP_Y0] = params["radius_map_y0_m"]
-        head[H_MAP_DY] = params["radius_map_band_width_m"] / n_y
+        ws = params["wheel_surface"]
+        n_phi, n_y = (ws.n_phi, ws.n_y) if ws is not None else (0, 1)
+        head[H_MAP_Y0] = ws.y0_m if ws is not None else 0.0
+        head[H_MAP_DY] = ws.dy_m if ws is not None else 1.0
         tpar = np.asarray(params["tangential_model"].parameters(), dtype=float).reshape(-1)
         o_tp = N_HEAD
         o_wb = o_tp + tpar.size
@@ -616,16 +603,15 @@ class WheelRailContactType(ForceElementType):
         o_rb = o_wc + wc.size
         o_rc = o_rb + rb.size
         floats = np.concatenate([head, tpar, wb, wc.ravel(), rb, rc.ravel()])
-        name = params["radius_map"]
         moff = -1
-        if name is not None:
-            if name not in slow_offsets:
+        if ws is not None:
+            if ws.state_name not in slow_offsets:
                 raise InputError(
-                    f"wheel_rail_contact: field 'radius_map' names unknown slow state '{name}'; "
-                    f"slow states: {', '.join(slow_offsets) or '(none)'}"
+                    f"wheel_rail_contact: field 'wheel_surface': slow state '{ws.state_name}' "
+                    f"is not declared; slow states: {', '.join(slow_offsets) or '(none)'}"
                 )
-            moff = int(slow_offsets[name])
-        row = [markers[0], markers[1], aux_offset, moff, params["radius_map_n_phi"], n_y]
+            moff = int(slow_offsets[ws.state_name])
+        row = [markers[0], markers[1], aux_offset, moff, n_phi, n_y]
         row += [o_tp, tpar.size]
         row += [o_wb, wb.size, o_wc, o_rb, rb.size, o_rc]  # I_WB .. I_RC
         return np.array(row, dtype=np.int64), floats
@@ -634,28 +620,6 @@ class WheelRailContactType(ForceElementType):
 def force_element_types() -> dict[str, ForceElementType]:
     """Force-element types of this module (for the plugin's ``railmbs_force_elements`` hook)."""
     return {WheelRailContactType.name: WheelRailContactType()}
-
-
-def add_wheel_rail_contact(vehicle, wheel_marker, rail_marker, name: str | None = None, **params):
-    """``vehicle.connect("wheel_rail_contact", ...)`` with ``speed_m_s`` taken from the vehicle
-    and ``radius_map_n_phi`` from the size of the named slow state (``n_phi * n_y``)."""
-    params.setdefault("speed_m_s", vehicle.speed_m_s)
-    rmap = params.get("radius_map")
-    if rmap:
-        if rmap not in vehicle.slow_states:
-            raise InputError(
-                f"wheel_rail_contact: field 'radius_map' names unknown slow state '{rmap}'; "
-                f"declare it first (radius_map.add_radius_map)"
-            )
-        n_y = int(params.get("radius_map_n_y", 1))
-        size = vehicle.slow_states[rmap].size
-        if size % n_y:
-            raise InputError(
-                f"wheel_rail_contact: slow state '{rmap}' has {size} entries, not a multiple of "
-                f"radius_map_n_y = {n_y}"
-            )
-        params.setdefault("radius_map_n_phi", size // n_y)
-    return vehicle.connect("wheel_rail_contact", wheel_marker, rail_marker, name=name, **params)
 
 
 def patch_records(model, element) -> np.ndarray:
@@ -718,7 +682,6 @@ __all__ = [
     "N_EXTRA",
     "LEGACY_TANGENTIAL_FIELDS",
     "WheelRailContactType",
-    "add_wheel_rail_contact",
     "check_status",
     "contact_extras",
     "force_element_types",

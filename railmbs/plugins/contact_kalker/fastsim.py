@@ -53,7 +53,8 @@ import numpy as np
 from numba import njit
 
 from railmbs.core.errors import InputError
-from railmbs.core.interfaces import TangentialContactModel
+from railmbs.rail.contracts import TangentialContactModel
+from railmbs.rail.kalker import flexibilities_nb
 
 from .fastsim_strip import (
     FASTMATH,
@@ -67,7 +68,6 @@ from .fastsim_strip import (
     N_FIELD,
     _strip,
 )
-from .kalker_coefficients import flexibilities_nb
 from .tangential import creep_power_w, validate_tangential_inputs
 
 #: In-loop default discretisation (cells along x on the central strip, number of strips),
@@ -320,7 +320,7 @@ def fastsim_contact_kernel(
     a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
 ):
     """FASTSIM under the compiled tangential-model contract
-    (:class:`railmbs.core.interfaces.TangentialContactModel`): ``par = [nx, ny, elliptic]``
+    (:class:`railmbs.rail.contracts.TangentialContactModel`): ``par = [nx, ny, elliptic]``
     (:meth:`Fastsim.parameters`). Returns ``(fx_n, fy_n, mz_n_m, frictional_power_w,
     slip_area_share)``."""
     l1, l2, l3 = flexibilities_nb(a_m, b_m, shear_modulus_pa, poisson)
@@ -384,7 +384,7 @@ class Fastsim(TangentialContactModel):
         poisson: float,
         speed_m_s: float,
     ) -> dict[str, float]:
-        """Creep forces on the wheel; see :class:`railmbs.core.interfaces.TangentialContactModel`.
+        """Creep forces on the wheel; see :class:`railmbs.rail.contracts.TangentialContactModel`.
 
         Returns ``fx_n``, ``fy_n``, ``mz_n_m``, ``frictional_power_w`` (Σ traction x slip
         velocity), ``creep_power_w`` (``-V (Fx xi + Fy eta + Mz phi)``) and ``slip_area_share``.

@@ -26,9 +26,9 @@ from typing import ClassVar
 import numpy as np
 from numba import njit
 
-from railmbs.core.interfaces import TangentialContactModel
+from railmbs.rail.contracts import TangentialContactModel
+from railmbs.rail.kalker import kalker_c_nb
 
-from .kalker_coefficients import kalker_c_nb
 from .tangential import validate_tangential_inputs
 
 
@@ -68,7 +68,7 @@ def linear_contact_kernel(
     a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
 ):
     """:func:`linear_kernel` under the compiled tangential-model contract
-    (:class:`railmbs.core.interfaces.TangentialContactModel`; no parameters, ``mu`` unused,
+    (:class:`railmbs.rail.contracts.TangentialContactModel`; no parameters, ``mu`` unused,
     slip-area share 0)."""
     fx, fy, mz, pw = linear_kernel(
         a_m, b_m, xi, eta, phi, normal_force_n, shear_modulus_pa, poisson, speed_m_s

@@ -39,9 +39,9 @@ import numpy as np
 from numba import njit
 
 from railmbs.core.errors import InputError
-from railmbs.core.interfaces import TangentialContactModel
+from railmbs.rail.contracts import TangentialContactModel
+from railmbs.rail.kalker import kalker_c_nb
 
-from .kalker_coefficients import kalker_c_nb
 from .tangential import creep_power_w, validate_tangential_inputs
 
 
@@ -112,7 +112,7 @@ def polach_contact_kernel(
     a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
 ):
     """:func:`polach_kernel` under the compiled tangential-model contract
-    (:class:`railmbs.core.interfaces.TangentialContactModel`): ``par = [k_a, k_s, friction_a,
+    (:class:`railmbs.rail.contracts.TangentialContactModel`): ``par = [k_a, k_s, friction_a,
     friction_b_s_m]`` (:meth:`Polach.parameters`); slip-area share 0 (not computed)."""
     fx, fy, mz, pw = polach_kernel(
         a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s,

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from railmbs.core.errors import InputError, require_finite
-from railmbs.core.interfaces import Profile
+from railmbs.rail.contracts import Profile
 
 #: Measured head tilt [rad] below which a rail profile counts as drawn upright (1:200).
 TILT_NOISE_RAD = 5.0e-3

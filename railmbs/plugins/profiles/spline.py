@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from railmbs.core.errors import InputError
-from railmbs.core.interfaces import Profile
+from railmbs.rail.contracts import Profile
 
 # ----------------------------------------------------------------------------------------------
 # compiled evaluation (hot path)

@@ -1,4 +1,5 @@
-"""The ICE 1 wheelset on track, assembled only through railmbs's public Python API.
+"""The ICE 1 wheelset on track, assembled only through railmbs's public Python API
+(``railmbs.Vehicle``, its builders ``v.add(...)``, ``railmbs.WheelSurface``).
 
 One elastic BA 14-like wheelset (floating-frame flexible body from the beam-level SID with the
 paper's 7 modes; the solid SID selectable), primary suspension per axle box to a bogie-frame
@@ -10,14 +11,12 @@ every n̄ revolutions with c_w (paper §3-§6). Parameters: :mod:`.parameters` (
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Any
 
 import numpy as np
 
 import railmbs
-from railmbs.core.errors import InputError
 from railmbs.plugins.studies_ice1 import parameters as P
 from railmbs.plugins.studies_ice1.track import add_track, default_track_parameters
 
@@ -31,42 +30,19 @@ SECONDARY_DAMPING_N_S_M = (32e3, 20e3)
 SIDE = {"wheel_left": "left", "wheel_right": "right"}
 
 
-@functools.lru_cache(maxsize=8)
-def wheelset_sid(model: str = "ice1-ba14", damping_ratio: float = MODAL_DAMPING_RATIO):
-    """SID of the calibrated wheelset with the paper's 7 modes (cached per process).
-
-    ``damping_ratio``: modal damping ratio of the elastic modes [-] (beam-level model only)."""
-    from railmbs.plugins.bodies_flexible.beam import build_fe_model
-    from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
-    from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
-
-    if model == "ice1-ba14":
-        fe = build_fe_model(BUILTIN_MODELS[model]())
-        markers = [
-            "journal_left",
-            "journal_right",
-            "wheel_left_rim",
-            "wheel_right_rim",
-            "brake_outer_left",
-            "brake_inner_left",
-            "brake_inner_right",
-            "brake_outer_right",
-            "centre",
-        ]
-        # 1 % modal damping: an assumption within the 0.5-2 % measured on solid railway
-        # wheelsets (e.g. Claus & Schiehlen 1998, VSD 29 suppl.); the paper gives none
-        return rotor_to_sid(
-            fe, selection="paper", markers=markers, damping_ratio=float(damping_ratio)
-        )
-    if model == "ice1-ba14-solid":
-        try:
-            from railmbs.plugins.bodies_flexible.solid_wheelset import solid_wheelset_sid
-        except ImportError as exc:  # pragma: no cover
-            raise InputError(f"wheelset model 'ice1-ba14-solid' is not available: {exc}") from None
-        return solid_wheelset_sid()
-    raise InputError(
-        f"ICE 1 study: unknown wheelset model '{model}'; valid: ice1-ba14, ice1-ba14-solid"
-    )
+#: FE nodes of the wheelset SID that carry markers (journals, rims, brake discs, centre)
+SID_MARKERS = (
+    "journal_left",
+    "journal_right",
+    "wheel_left_rim",
+    "wheel_right_rim",
+    "brake_outer_left",
+    "brake_inner_left",
+    "brake_inner_right",
+    "brake_outer_right",
+    "centre",
+)
+WHEELSET_MODELS = ("ice1-ba14", "ice1-ba14-solid")
 
 
 # FE x (axle axis, "left" at negative x) -> body y (axle axis, track y points left):
@@ -101,6 +77,7 @@ def build_vehicle(
     wear_width_mode: str = "contact",
     wear_band_width_m: float = 0.02,
     wear_law_parameters: dict | None = None,
+    tangential_parameters: dict | None = None,
 ):
     """The ICE 1 wheelset model; returns ``(vehicle, processes)``.
 
@@ -124,8 +101,8 @@ def build_vehicle(
 
     spin : str
         ``"free"`` (the spin is a free coordinate) or ``"prescribed"``: a viscous governor holds
-        the rigid spin at ``V0 / r_ref`` (:func:`~railmbs.plugins.bodies_flexible.spin_drive.
-        add_rolling_spin_drive`), the rotor-dynamics convention of Fig. 11.
+        the rigid spin at ``V0 / r_ref`` (builder ``"rolling_spin_drive"``), the rotor-dynamics
+        convention of Fig. 11.
     spin_reference_radius_offset_m : float
         ``r_ref - r0`` [m] at zero wear; the steady creepage is about ``(r_roll - r_ref)/r_ref``
         with ``r_roll`` the loaded rolling radius.
@@ -147,20 +124,19 @@ def build_vehicle(
         ``wear_band_width_m`` [m] (``"band"``).
     wear_law_parameters : dict, optional
         Parameters of the wear law (e.g. ``{"threshold_w_m2": 4e-6}``, the printed reading).
+    tangential : str
+        Tangential contact model registered through ``railmbs_contact_models`` (``"fastsim"``).
+    tangential_parameters : dict, optional
+        Parameters of the tangential model (e.g. ``{"nx": 20, "ny": 20}`` for FASTSIM).
     """
-    from railmbs.plugins.bodies_flexible.flexible_body import add_flexible_body, add_node_marker
-    from railmbs.plugins.bodies_flexible.spin_drive import add_rolling_spin_drive
-    from railmbs.plugins.bodies_flexible.unbalance import add_unbalances
-    from railmbs.plugins.contact_kalker.element import MAX_POINTS, add_wheel_rail_contact
-    from railmbs.plugins.contact_kalker.radius_map import add_radius_map, radius_map_name
-    from railmbs.plugins.wear_frictional_power.process import add_wheel_wear
-
     if not (np.isfinite(speed_m_s) and speed_m_s > 0):
-        raise InputError(f"ICE 1 study: field 'speed_m_s' must be > 0, got {speed_m_s!r}")
+        raise railmbs.InputError(f"ICE 1 study: field 'speed_m_s' must be > 0, got {speed_m_s!r}")
     g = P.G_M_S2
     r0 = P.WHEEL_RADIUS_M
     if spin not in ("free", "prescribed"):
-        raise InputError(f"ICE 1 study: field 'spin' must be 'free' or 'prescribed', got {spin!r}")
+        raise railmbs.InputError(
+            f"ICE 1 study: field 'spin' must be 'free' or 'prescribed', got {spin!r}"
+        )
     for key, val in (
         ("spin_reference_radius_offset_m", spin_reference_radius_offset_m),
         ("spin_governor_damping_n_m_s_rad", spin_governor_damping_n_m_s_rad),
@@ -171,40 +147,48 @@ def build_vehicle(
         ("wear_band_width_m", wear_band_width_m),
     ):
         if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
-            raise InputError(f"ICE 1 study: field '{key}' must be a finite number, got {val!r}")
+            raise railmbs.InputError(
+                f"ICE 1 study: field '{key}' must be a finite number, got {val!r}"
+            )
     if abs(spin_reference_radius_offset_m) > 0.05 * P.WHEEL_RADIUS_M:
-        raise InputError(
+        raise railmbs.InputError(
             "ICE 1 study: field 'spin_reference_radius_offset_m' must be within 5 % of the "
             f"nominal radius, got {spin_reference_radius_offset_m!r}"
         )
     if abs(yaw_misalignment_rad) > 0.02:
-        raise InputError(
+        raise railmbs.InputError(
             f"ICE 1 study: field 'yaw_misalignment_rad' must be within +-0.02 rad, got "
             f"{yaw_misalignment_rad!r}"
         )
     if abs(lateral_offset_m) > 0.01:
-        raise InputError(
+        raise railmbs.InputError(
             f"ICE 1 study: field 'lateral_offset_m' must be within +-0.01 m, got {lateral_offset_m!r}"
         )
     if not 0.0 <= modal_damping_ratio < 1.0:
-        raise InputError(
+        raise railmbs.InputError(
             f"ICE 1 study: field 'modal_damping_ratio' must be in [0, 1), got {modal_damping_ratio!r}"
         )
     if spin_governor_damping_n_m_s_rad <= 0 or wear_band_width_m <= 0:
-        raise InputError(
+        raise railmbs.InputError(
             "ICE 1 study: fields 'spin_governor_damping_n_m_s_rad' and 'wear_band_width_m' must "
             f"be > 0, got {spin_governor_damping_n_m_s_rad!r}, {wear_band_width_m!r}"
         )
-    if wheelset_model == "ice1-ba14":
-        sid = wheelset_sid(wheelset_model, float(modal_damping_ratio))
-    else:
-        sid = wheelset_sid(wheelset_model)
+    if wheelset_model not in WHEELSET_MODELS:
+        raise railmbs.InputError(
+            f"ICE 1 study: unknown wheelset model '{wheelset_model}'; valid: "
+            f"{', '.join(WHEELSET_MODELS)}"
+        )
     v = railmbs.Vehicle(speed_m_s=speed_m_s, gravity_m_s2=g, name="ice1-wheelset")
     # ---------------------------------------------------------------- static loads
-    ws = add_flexible_body(
-        v,
+    # 1 % modal damping: an assumption within the 0.5-2 % measured on solid railway wheelsets
+    # (e.g. Claus & Schiehlen 1998, VSD 29 suppl.); the paper gives none
+    ws = v.add(
+        "flexible_body",
         "wheelset",
-        sid,
+        rotor=wheelset_model,
+        selection="paper",
+        sid_markers=SID_MARKERS,
+        damping_ratio=float(modal_damping_ratio) if wheelset_model == "ice1-ba14" else 0.0,
         sid_to_body=SID_TO_BODY,
         modes="all",
         rotation_sequence="zxy",
@@ -215,23 +199,17 @@ def build_vehicle(
     loads = P.static_loads(ws_mass)
     wheel_load = loads.wheel_load_n
     # ---------------------------------------------------------------- markers on the wheelset
-    prep_nodes = {}
-    from railmbs.plugins.bodies_flexible.flexible_body import prepare
-
-    prep = prepare(ws, with_unbalances=False)
-    for name, origin in zip(prep["node_names"], prep["node_origin"]):
-        prep_nodes[name] = np.asarray(origin)
     for fe_name, marker in (
         ("journal_left", "axlebox_left"),
         ("journal_right", "axlebox_right"),
         ("wheel_left_rim", "wheel_left"),
         ("wheel_right_rim", "wheel_right"),
     ):
-        add_node_marker(ws, marker, fe_name)
-    y_wheel = {w: float(prep_nodes[f"{w}_rim"][1]) for w in WHEELS}
-    y_box = {s: float(prep_nodes[f"journal_{s}"][1]) for s in ("left", "right")}
+        v.add("node_marker", ws, marker, node=fe_name)
+    y_wheel = {w: float(ws.marker(w).position_m[1]) for w in WHEELS}
+    y_box = {s: float(ws.marker(f"axlebox_{s}").position_m[1]) for s in ("left", "right")}
     if not (y_wheel["wheel_left"] > 0 > y_wheel["wheel_right"]):
-        raise InputError(
+        raise railmbs.InputError(
             "ICE 1 study: wheel nodes are not on the expected sides (check sid_to_body)"
         )
     # ---------------------------------------------------------------- bogie share and car body
@@ -293,14 +271,20 @@ def build_vehicle(
         else:
             rails[w] = v.track.marker("origin")
     contacts = {}
+    surfaces = {}
     for w in WHEELS:
-        # radius map Δr(φ) with the initial out-of-roundness (shared convention of contact and
-        # wear: segment k centred at (k + 1/2) 2 pi / n_phi)
-        add_radius_map(
-            v, w, n_phi=n_phi, order=oor_order, amplitude_m=oor_amplitude_m, phase_rad=oor_phase_rad
+        # the wheel surface Δr(φ): one object read by the contact and written by the wear
+        surfaces[w] = railmbs.WheelSurface(
+            w,
+            n_phi,
+            radius_m=r0,
+            band_width_m=float(wear_band_width_m),
+            order=oor_order,
+            amplitude_m=oor_amplitude_m,
+            phase_rad=oor_phase_rad,
         )
-        contacts[w] = add_wheel_rail_contact(
-            v,
+        contacts[w] = v.connect(
+            "wheel_rail_contact",
             ws.marker(w),
             rails[w],
             name=f"contact_{w}",
@@ -311,19 +295,20 @@ def build_vehicle(
             gauge_m=P.GAUGE_M,
             flange_back_m=P.FLANGE_BACK_M,
             nominal_radius_m=r0,
-            radius_map=radius_map_name(w),
+            wheel_surface=surfaces[w],
             tangential=tangential,
+            tangential_parameters=tangential_parameters or None,
             mu=mu,
             young_pa=P.STEEL_E_PA,
             poisson=P.STEEL_NU,
         )
     # ---------------------------------------------------------------- spin and brake torque
     if spin == "prescribed":
-        add_rolling_spin_drive(
-            v,
+        v.add(
+            "rolling_spin_drive",
             ws.marker("origin"),
             reference_radius_m=r0 + float(spin_reference_radius_offset_m),
-            radius_maps=[radius_map_name(w) for w in WHEELS] if spin_reference_follows_wear else [],
+            wheel_surfaces=[surfaces[w] for w in WHEELS] if spin_reference_follows_wear else [],
             damping_n_m_s_rad=float(spin_governor_damping_n_m_s_rad),
             axis="y",
         )
@@ -341,35 +326,27 @@ def build_vehicle(
         )
     # ---------------------------------------------------------------- unbalances and wear
     if unbalance:
-        add_unbalances(v, ws, unbalance)
-    processes = []
+        v.add("unbalances", ws, unbalance)
     if wear:
         for w in WHEELS:
-            _, proc = add_wheel_wear(
-                v,
+            v.add(
+                "wheel_wear",
                 contacts[w],
-                w,
-                wear_law,
+                law=wear_law,
                 law_parameters=wear_law_parameters or None,
-                n_phi=n_phi,
                 width_mode=wear_width_mode,
-                band_width_m=float(wear_band_width_m),
-                radius_m=r0,
                 c_w=c_w,
                 revolutions_per_update=n_bar,
-                n_patches=MAX_POINTS,
             )
-            processes.append(proc)
     v.metadata["static_wheel_load_n"] = wheel_load
     v.metadata["wheelset_mass_kg"] = ws_mass
-    return v, processes
+    return v, list(v.processes)
 
 
 def window_s(speed_m_s: float, n_bar: float = P.N_BAR, dt_s: float = 1e-4) -> float:
-    """Window of n̄ wheel revolutions [s], rounded up to whole steps (so that each window covers
-    at least n̄ revolutions and the wear feedback happens once per window)."""
-    w = n_bar * 2 * math.pi * P.WHEEL_RADIUS_M / speed_m_s
-    return math.ceil(w / dt_s - 1e-9) * dt_s
+    """Window of n̄ wheel revolutions [s], rounded up to whole steps (the one definition,
+    :meth:`railmbs.WheelSurface.window_s`)."""
+    return railmbs.WheelSurface("wheel", radius_m=P.WHEEL_RADIUS_M).window_s(speed_m_s, n_bar, dt_s)
 
 
 _ = Any

@@ -38,13 +38,16 @@ def ice1(
     oor_phase_rad: float = 0.0,
     unbalance: str = "none",
     wear_law: str = "krause-poll",
+    wear_law_parameters: dict | None = None,
     c_w: float = P.C_W,
     n_bar_revolutions: float = P.N_BAR,
     wheel_segments: int = 360,
     dt_s: float = 1e-4,
     settle_s: float = 1.0,
     wheelset_model: str = "ice1-ba14",
-    tangential: str = "fastsim",
+    tangential_model: str = "fastsim",
+    tangential_parameters: dict | None = None,
+    tangential: str | None = None,
     friction_coefficient: float = P.FRICTION_COEFFICIENT,
     track: bool = True,
     spin: str | None = None,
@@ -65,7 +68,10 @@ def ice1(
 
     The mechanism keys (``spin`` ... ``wear_threshold_w_m2``) are documented in
     :func:`railmbs.plugins.studies_ice1.model.build_vehicle`; ``wear_threshold_w_m2`` sets the
-    Krause-Poll mild/severe switch [W/m^2]. ``calibration = "paper"`` applies the calibrated set
+    Krause-Poll mild/severe switch [W/m^2]. ``wear_law`` and ``tangential_model`` name any wear
+    law and tangential contact model registered through the hooks (a plugin's too), with their
+    parameters in the tables ``wear_law_parameters`` and ``tangential_parameters``
+    (``tangential`` is the former name of ``tangential_model``). ``calibration = "paper"`` applies the calibrated set
     of :data:`CALIBRATIONS` (keys given explicitly still win; docs/studies.md).
     """
     from railmbs.plugins.studies_ice1.model import build_vehicle, window_s
@@ -107,7 +113,20 @@ def ice1(
             f"{where}: parameter 'spin_reference_follows_wear' must be true or false, got "
             f"{mech['spin_reference_follows_wear']!r}"
         )
-    law_params = {}
+    if tangential is not None:
+        if tangential_model != "fastsim" and tangential != tangential_model:
+            raise InputError(
+                f"{where}: parameters 'tangential' and 'tangential_model' disagree "
+                f"({tangential!r}, {tangential_model!r}); give 'tangential_model' only"
+            )
+        tangential_model = tangential
+    for key, table in (
+        ("wear_law_parameters", wear_law_parameters),
+        ("tangential_parameters", tangential_parameters),
+    ):
+        if table is not None and not isinstance(table, dict):
+            raise InputError(f"{where}: parameter '{key}' must be a table, got {table!r}")
+    law_params = dict(wear_law_parameters or {})
     if wear_threshold_w_m2 is not None:
         if not (isinstance(wear_threshold_w_m2, (int, float)) and wear_threshold_w_m2 > 0):
             raise InputError(
@@ -126,7 +145,8 @@ def ice1(
         c_w=c_w,
         n_bar=n_bar_revolutions,
         n_phi=int(wheel_segments),
-        tangential=tangential,
+        tangential=tangential_model,
+        tangential_parameters=dict(tangential_parameters or {}),
         mu=friction_coefficient,
         track=track,
         wear_law_parameters=law_params,

@@ -28,7 +28,9 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from railmbs.core.contact_patch import (
+from railmbs.core.errors import InputError, require_finite, require_positive
+from railmbs.plugins.wear_archard.kth_map import WearMap, lookup
+from railmbs.rail.contact_patch import (
     ACTIVE,
     AREA_M2,
     FIELD_NAMES,
@@ -36,9 +38,7 @@ from railmbs.core.contact_patch import (
     PMAX_PA,
     SLIP_VELOCITY_M_S,
 )
-from railmbs.core.errors import InputError, require_finite, require_positive
-from railmbs.core.interfaces import WearLaw
-from railmbs.plugins.wear_archard.kth_map import WearMap, lookup
+from railmbs.rail.contracts import WearLaw
 
 #: Hardness of wheel steel [Pa]: about HB 285 (285 kgf/mm^2 * 9.81e6 Pa ≈ 2.8 GPa), within the
 #: range of EN 13262 ER7–ER8 wheel steels (HB 235–300). Not taken from Jendel 2002.

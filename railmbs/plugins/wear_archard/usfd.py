@@ -47,7 +47,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from railmbs.core.contact_patch import (
+from railmbs.core.errors import InputError, require_finite, require_positive
+from railmbs.rail.contact_patch import (
     ACTIVE,
     AREA_M2,
     ETA,
@@ -60,8 +61,7 @@ from railmbs.core.contact_patch import (
     SPEED_M_S,
     XI,
 )
-from railmbs.core.errors import InputError, require_finite, require_positive
-from railmbs.core.interfaces import WearLaw
+from railmbs.rail.contracts import WearLaw
 
 #: Published coefficients (Braghin et al. 2006, from Lewis & Dwyer-Joyce 2004).
 K1_UG_M_MM2_PER_N_MM2 = 5.3  # mild slope [ug/(m mm^2) per N/mm^2]

@@ -31,6 +31,13 @@ def railmbs_wear_laws():
 
 
 @hookimpl
+def railmbs_builders():
+    from railmbs.plugins.wear_frictional_power.process import wheel_wear_builder
+
+    return {"wheel_wear": wheel_wear_builder}
+
+
+@hookimpl
 def railmbs_observers():
     from railmbs.plugins.wear_frictional_power.observer import builtin_observer_types
 

@@ -38,7 +38,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from railmbs.core.contact_patch import (
+from railmbs.core.errors import InputError, require_finite, require_positive
+from railmbs.rail.contact_patch import (
     ACTIVE,
     AREA_M2,
     ETA,
@@ -51,8 +52,7 @@ from railmbs.core.contact_patch import (
     SPEED_M_S,
     XI,
 )
-from railmbs.core.errors import InputError, require_finite, require_positive
-from railmbs.core.interfaces import WearLaw
+from railmbs.rail.contracts import WearLaw
 
 #: Mild wear factor [kg/(N m)] = [kg/J] (paper eq. 13, after Krause & Poll 1986).
 K_MILD_KG_PER_J = 7.0e-10
@@ -96,7 +96,7 @@ def kernel(patch, par):
     Parameters
     ----------
     patch : float64 array (N_FIELDS,)
-        Contact-patch record (:mod:`railmbs.core.contact_patch`).
+        Contact-patch record (:mod:`railmbs.rail.contact_patch`).
     par : float64 array (4,)
         ``[k_mild kg/J, k_severe kg/J, threshold W/m^2, power-mode code]``.
 

@@ -1,9 +1,9 @@
 """Compiled wheel-wear observer: contact-patch records -> mass loss per wheel-surface segment.
 
 Once per accepted time step (left-point rule, :mod:`railmbs.core.interfaces`) the observer reads
-the contact-patch records (:mod:`railmbs.core.contact_patch`) of one wheel, evaluates the wear
+the contact-patch records (:mod:`railmbs.rail.contact_patch`) of one wheel, evaluates the wear
 law's compiled kernel and deposits ``dm = rate * dt`` over the wheel-surface segments swept by
-the patch (:func:`~railmbs.plugins.wear_frictional_power.wheel_surface.deposit_patch`, paper
+the patch (:func:`~railmbs.plugins.wear_frictional_power.deposit.deposit_patch`, paper
 Fig. 9, eq. 15–18).
 
 One observer type, ``wheel_wear``, serves every wear law: its kernel :func:`observe` calls the
@@ -32,12 +32,12 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from railmbs.core.contact_patch import N_FIELDS
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import ObserverType
 from railmbs.core.specialise import kernel_location
+from railmbs.plugins.wear_frictional_power.deposit import deposit_patch
 from railmbs.plugins.wear_frictional_power.krause_poll import kernel as _law
-from railmbs.plugins.wear_frictional_power.wheel_surface import deposit_patch
+from railmbs.rail.contact_patch import N_FIELDS
 
 #: Name of the observer type.
 TYPE_NAME = "wheel_wear"
@@ -99,7 +99,7 @@ class WheelWearObserverType(ObserverType):
     :func:`~railmbs.plugins.wear_frictional_power.process.add_wheel_wear`):
 
     ``law`` (str) and ``law_kernel`` (compiled function)
-        The wear law's name and its kernel (:class:`railmbs.core.interfaces.WearLaw`).
+        The wear law's name and its kernel (:class:`railmbs.rail.contracts.WearLaw`).
     ``n_phi``, ``n_y`` (int)
         Segments around and strips across the wheel.
     ``radius_m`` (float)

@@ -5,7 +5,7 @@ of fast dynamics it adds what the wheel's observer
 (:mod:`~railmbs.plugins.wear_frictional_power.observer`) accumulated to a pending buffer; once
 ``n̄`` wheel revolutions (default 10) have passed it multiplies the pending wear by the scaling
 factor ``c_w`` (default 10 000), converts it to a radius change per segment (eq. 17–18, via
-:func:`~railmbs.plugins.wear_frictional_power.wheel_surface.radius_loss_m`) and subtracts it from
+:func:`~railmbs.plugins.wear_frictional_power.deposit.radius_loss_m`) and subtracts it from
 the wheel's radius-deviation map Δr(φ), the slow state the contact element reads. The wheel's
 revolutions are counted from the rolled distance ``V0 * window_s`` and the nominal radius.
 
@@ -36,18 +36,19 @@ import numpy as np
 
 from railmbs.core.errors import InputError, NumericalInstabilityError
 from railmbs.core.interfaces import SlowProcess
-from railmbs.plugins.wear_frictional_power.observer import TYPE_NAME, law_kernel, n_accumulators
-from railmbs.plugins.wear_frictional_power.out_of_roundness import (
-    MAX_ORDER,
-    harmonic_shape,
-    order_spectrum,
-)
-from railmbs.plugins.wear_frictional_power.wheel_surface import (
+from railmbs.plugins.wear_frictional_power.deposit import (
     DENSITY_KG_M3,
     WIDTH_MODES,
     check_resolution,
     radius_loss_m,
 )
+from railmbs.plugins.wear_frictional_power.observer import TYPE_NAME, law_kernel, n_accumulators
+from railmbs.plugins.wear_frictional_power.out_of_roundness import (
+    MAX_ORDER,
+    order_spectrum,
+)
+from railmbs.rail.contact_patch import N_FIELDS
+from railmbs.rail.wheel_surface import WheelSurface, revolutions_window_s
 
 #: Scaling factor of the wear (paper §5.2).
 C_W = 1.0e4
@@ -94,21 +95,9 @@ def wear_window_s(
     revolutions: float = REVOLUTIONS_PER_UPDATE,
     dt_s: float | None = None,
 ) -> float:
-    """Duration [s] of ``revolutions`` wheel revolutions ``2 pi r0 n / V0``, rounded to a whole
-    number of fixed steps ``dt_s`` if given (a window for the slow loop)."""
-    for field, value in (
-        ("radius_m", radius_m),
-        ("speed_m_s", speed_m_s),
-        ("revolutions", revolutions),
-    ):
-        if not (math.isfinite(value) and value > 0):
-            raise InputError(f"wear window: field '{field}' must be > 0, got {value!r}")
-    t = 2.0 * math.pi * radius_m * revolutions / speed_m_s
-    if dt_s is not None:
-        if not dt_s > 0:
-            raise InputError(f"wear window: field 'dt_s' must be > 0, got {dt_s!r}")
-        t = max(1, round(t / dt_s)) * dt_s
-    return t
+    """Duration [s] of ``revolutions`` wheel revolutions, rounded up to whole steps
+    (:func:`railmbs.rail.wheel_surface.revolutions_window_s`, the one definition)."""
+    return revolutions_window_s(radius_m, speed_m_s, revolutions, dt_s)
 
 
 def _smooth(arr: np.ndarray, width: int) -> np.ndarray:
@@ -293,52 +282,46 @@ def _build_law(law: Any, law_parameters: Mapping[str, Any] | None, item: str):
 def add_wheel_wear(
     vehicle,
     contact_element,
-    wheel_name: str,
+    wheel_name: str | None = None,
     law: Any = "krause-poll",
     *,
     law_parameters: Mapping[str, Any] | None = None,
-    n_phi: int = 360,
-    n_y: int = 1,
-    radius_m: float = 0.46,
-    band_width_m: float = 0.02,
-    y0_m: float | None = None,
+    wheel_surface: WheelSurface | None = None,
     density_kg_m3: float = DENSITY_KG_M3,
     width_mode: str = "contact",
     c_w: float = C_W,
     revolutions_per_update: float = REVOLUTIONS_PER_UPDATE,
     smoothing_segments: int = 0,
     first_patch: int = 0,
-    n_patches: int = 1,
-    direction: int = 1,
-    initial_order: int = 0,
-    initial_amplitude_m: float = 0.0,
-    initial_phase_rad: float = 0.0,
+    n_patches: int | None = None,
     patch_semi_axis_m: float | None = DEFAULT_PATCH_SEMI_AXIS_M,
-):
-    """Add long-term wear of one wheel to ``vehicle``: radius map, observer and slow process.
+    **surface_layout: Any,
+) -> tuple[Any, WheelWearProcess]:
+    """Add long-term wear of one wheel to ``vehicle``: observer, slow states and slow process.
+
+    The wheel surface (radius map Δr(φ, y) and its layout) is the contact element's own
+    ``wheel_surface`` — the map the contact reads is the map the wear writes. A contact without
+    one (an element that writes patch records but reads no map) takes ``wheel_surface`` or one
+    built here from ``surface_layout`` (the :class:`railmbs.rail.WheelSurface` arguments
+    ``n_phi``, ``n_y``, ``radius_m``, ``band_width_m``, ``y0_m``, ``direction``, ``order``,
+    ``amplitude_m``, ``phase_rad``; ``initial_order``, ``initial_amplitude_m``,
+    ``initial_phase_rad`` as aliases).
 
     Parameters
     ----------
     vehicle : railmbs.Vehicle
     contact_element : ForceElement
         The element that writes the wheel's contact-patch records into its auxiliary outputs
-        (records ``first_patch .. first_patch + n_patches - 1``) and reads the radius map
-        ``radius_deviation_m.<wheel_name>`` (a slow state created here unless it exists).
-    wheel_name : str
-        Name of the wheel (used in slow-state names; no ``/``).
+        (records ``first_patch .. first_patch + n_patches - 1``).
+    wheel_name : str, optional
+        Name of the wheel (slow-state names); default the wheel surface's.
     law : str or WearLaw
         Wear law by registered name (``"krause-poll"``, ``"archard"``, ``"usfd"``, any plugin's)
         or as an instance.
     law_parameters : mapping, optional
         Parameters of a law given by name (e.g. ``{"threshold_w_m2": 4e6}``).
-    n_phi, n_y : int
-        Segments around the wheel (>= 3) and lateral strips (>= 1, paper: 1).
-    radius_m : float
-        Nominal rolling radius r0 [m].
-    band_width_m : float
-        Running-band width [m] (lateral extent of the strips; the width of ``"band"`` mode).
-    y0_m : float, optional
-        Lateral start of the band in the wheel-profile frame [m] (default ``-band_width_m/2``).
+    wheel_surface : WheelSurface, optional
+        Must be the contact's own when the contact has one (else an error naming both).
     density_kg_m3 : float
         Wheel density ρ [kg/m^3] (default 7800).
     width_mode : str
@@ -350,11 +333,8 @@ def add_wheel_wear(
     smoothing_segments : int
         Circular moving average of each update over this many segments (odd; 0 = off).
     first_patch, n_patches : int
-        The wheel's records in the element's auxiliary outputs.
-    direction : int
-        +1 if the patch moves towards increasing wheel angle while rolling forward, else -1.
-    initial_order, initial_amplitude_m, initial_phase_rad
-        Initial out-of-roundness ``A cos(n φ + ψ)`` [m] (when the map is created here).
+        The wheel's records in the element's auxiliary outputs (default: all of the element's
+        records, ``n_aux // N_FIELDS`` rounded down, from ``first_patch``).
     patch_semi_axis_m : float or None
         Expected patch semi-axis a [m] for the resolution check: fewer than ``ceil(π r0 / a)``
         segments give a :class:`SegmentResolutionWarning` naming the minimum. None: no check.
@@ -362,16 +342,63 @@ def add_wheel_wear(
     Returns
     -------
     (Observer, WheelWearProcess)
-        The observer (already added to ``vehicle``) and the slow process to put in the
-        scenario's ``processes``.
+        The observer and the slow process, both already part of ``vehicle`` (the process in
+        ``vehicle.processes``).
     """
-    item = f"wheel wear '{wheel_name}'"
-    if not isinstance(wheel_name, str) or not wheel_name or "/" in wheel_name:
+    item = f"wheel wear '{wheel_name or getattr(wheel_surface, 'wheel', '?')}'"
+    own = contact_element.params.get("wheel_surface")
+    if own is not None:
+        if wheel_surface is not None and wheel_surface is not own:
+            raise InputError(
+                f"{item}: field 'wheel_surface' {wheel_surface!r} is not the wheel surface of "
+                f"contact element '{contact_element.name}' {own!r}; wear must write the map "
+                "the contact reads"
+            )
+        if surface_layout:
+            raise InputError(
+                f"{item}: field '{sorted(surface_layout)[0]}': the layout comes from contact "
+                f"element '{contact_element.name}''s wheel surface {own!r}"
+            )
+        surface = own
+    elif wheel_surface is not None:
+        if surface_layout:
+            raise InputError(
+                f"{item}: field '{sorted(surface_layout)[0]}': the layout comes from "
+                f"'wheel_surface' {wheel_surface!r}"
+            )
+        surface = wheel_surface
+    else:
+        layout = dict(surface_layout)
+        for old, new in (
+            ("initial_order", "order"),
+            ("initial_amplitude_m", "amplitude_m"),
+            ("initial_phase_rad", "phase_rad"),
+        ):
+            if old in layout:
+                layout[new] = layout.pop(old)
+        allowed = {"n_phi", "n_y", "radius_m", "band_width_m", "y0_m", "direction"}
+        allowed |= {"order", "amplitude_m", "phase_rad", "initial_m"}
+        unknown = sorted(set(layout) - allowed)
+        if unknown:
+            raise InputError(f"{item}: unknown field '{unknown[0]}'; valid: {sorted(allowed)}")
+        if not isinstance(wheel_name, str):
+            raise InputError(
+                f"wheel wear: field 'wheel_name' must be a non-empty name without '/', got "
+                f"{wheel_name!r}"
+            )
+        if layout.get("amplitude_m") and "order" in layout:
+            layout["order"] = _integer(item, "initial_order", layout["order"], 0)
+        surface = WheelSurface(wheel_name, **layout)
+    if wheel_name is None:
+        wheel_name = surface.wheel
+    if wheel_name != surface.wheel:
         raise InputError(
-            f"wheel wear: field 'wheel_name' must be a non-empty name without '/', got {wheel_name!r}"
+            f"{item}: field 'wheel_name' {wheel_name!r} differs from the wheel surface's wheel "
+            f"{surface.wheel!r}"
         )
-    n_phi = _integer(item, "n_phi", n_phi, 3)
-    n_y = _integer(item, "n_y", n_y, 1)
+    n_phi, n_y = surface.n_phi, surface.n_y
+    if n_patches is None:
+        n_patches = max(1, len(contact_element_records(vehicle, contact_element)) - first_patch)
     n_patches = _integer(item, "n_patches", n_patches, 1)
     first_patch = _integer(item, "first_patch", first_patch, 0)
     smoothing_segments = _integer(item, "smoothing_segments", smoothing_segments, 0)
@@ -383,13 +410,8 @@ def add_wheel_wear(
         raise InputError(
             f"{item}: field 'smoothing_segments' must be <= n_phi = {n_phi}, got {smoothing_segments}"
         )
-    for field, value in (
-        ("radius_m", radius_m),
-        ("band_width_m", band_width_m),
-        ("density_kg_m3", density_kg_m3),
-    ):
-        if not _number(item, field, value) > 0:
-            raise InputError(f"{item}: field '{field}' must be > 0, got {value!r}")
+    if not _number(item, "density_kg_m3", density_kg_m3) > 0:
+        raise InputError(f"{item}: field 'density_kg_m3' must be > 0, got {density_kg_m3!r}")
     if not _number(item, "c_w", c_w) > 0:
         raise InputError(f"{item}: field 'c_w' must be > 0, got {c_w!r}")
     if not _number(item, "revolutions_per_update", revolutions_per_update) >= 1:
@@ -397,15 +419,12 @@ def add_wheel_wear(
             f"{item}: field 'revolutions_per_update' (n-bar) must be >= 1, "
             f"got {revolutions_per_update!r}"
         )
-    if direction not in (1, -1):
-        raise InputError(f"{item}: field 'direction' must be +1 or -1, got {direction!r}")
     if width_mode not in WIDTH_MODES:
         raise InputError(
             f"{item}: field 'width_mode' must be one of {list(WIDTH_MODES)}, got {width_mode!r}"
         )
     if width_mode == "contact" and n_y > 1:
         raise InputError(f"{item}: field 'width_mode' = 'contact' needs n_y = 1, got n_y = {n_y}")
-    y0 = -0.5 * float(band_width_m) if y0_m is None else _number(item, "y0_m", y0_m)
     law_name, law_obj = _build_law(law, law_parameters, item)
     par = np.asarray(law_obj.parameters(), dtype=float).reshape(-1)
     if not np.all(np.isfinite(par)):
@@ -415,43 +434,15 @@ def add_wheel_wear(
         a = _number(item, "patch_semi_axis_m", patch_semi_axis_m)
         if not a > 0:
             raise InputError(f"{item}: field 'patch_semi_axis_m' must be > 0, got {a!r}")
-        check_resolution(n_phi, float(radius_m), a)
+        check_resolution(n_phi, surface.radius_m, a)
 
     names = state_names(wheel_name)
-    m = n_phi * n_y
-    if names["map"] in vehicle.slow_states:
-        existing = vehicle.slow_states[names["map"]]
-        if existing.size != m:
-            raise InputError(
-                f"{item}: slow state '{names['map']}' has {existing.size} entries, "
-                f"expected n_phi * n_y = {m}"
-            )
-        if initial_amplitude_m:
-            raise InputError(
-                f"{item}: field 'initial_amplitude_m' given but slow state '{names['map']}' "
-                "exists already (set its initial values there)"
-            )
-    else:
-        shape = np.zeros(n_phi)
-        if initial_amplitude_m:
-            shape = harmonic_shape(
-                n_phi,
-                _integer(item, "initial_order", initial_order, 0),
-                _number(item, "initial_amplitude_m", initial_amplitude_m),
-                _number(item, "initial_phase_rad", initial_phase_rad),
-            )
-        vehicle.add_slow_state(names["map"], np.repeat(shape, n_y))
     for key in ("mass", "pending", "info"):
         if names[key] in vehicle.slow_states:
             raise InputError(
                 f"{item}: slow state '{names[key]}' exists already (wheel added twice?)"
             )
-    radius_map = contact_element.params.get("radius_map", None)
-    if radius_map is not None and radius_map not in ("", names["map"]):
-        raise InputError(
-            f"{item}: contact element '{contact_element.name}' reads radius map "
-            f"'{radius_map}', expected '{names['map']}'"
-        )
+    m = n_phi * n_y
     obs_name = f"wheel_wear.{wheel_name}"
     observer = vehicle.observe(
         TYPE_NAME,
@@ -459,15 +450,16 @@ def add_wheel_wear(
         sources=[contact_element],
         law=law_name,
         law_kernel=kern,
+        wheel_surface=surface,
         n_phi=n_phi,
         n_y=n_y,
-        radius_m=float(radius_m),
-        y0_m=y0,
-        dy_m=float(band_width_m) / n_y,
+        radius_m=surface.radius_m,
+        y0_m=surface.y0_m,
+        dy_m=surface.dy_m,
         law_parameters=par,
         first_patch=first_patch,
         n_patches=n_patches,
-        direction=direction,
+        direction=surface.direction,
     )
     process = WheelWearProcess(
         wheel_name,
@@ -475,8 +467,8 @@ def add_wheel_wear(
         law_name,
         n_phi,
         n_y,
-        float(radius_m),
-        float(band_width_m),
+        surface.radius_m,
+        surface.band_width_m,
         float(density_kg_m3),
         width_mode,
         float(c_w),
@@ -486,4 +478,27 @@ def add_wheel_wear(
     vehicle.add_slow_state(names["mass"], np.zeros(m))
     vehicle.add_slow_state(names["pending"], np.zeros(n_accumulators(n_phi, n_y)))
     vehicle.add_slow_state(names["info"], process.initial_info())
+    vehicle.add_process(process)
     return observer, process
+
+
+def contact_element_records(vehicle, element) -> range:
+    """Indices of the contact-patch records an element writes: its type's
+    ``n_patch_records(params)`` if it declares one, else its ``n_aux`` over the record length
+    (rounded down); the default patches a wheel's wear reads."""
+    from railmbs.core.registry import registry
+
+    etype = registry().get("force_elements", element.type_name)
+    declared = getattr(etype, "n_patch_records", None)
+    if callable(declared):
+        return range(int(declared(element.params)))
+    return range(int(etype.n_aux(element.params)) // N_FIELDS)
+
+
+def wheel_wear_builder(vehicle, contact_element, law: Any = "krause-poll", **kwargs: Any):
+    """Builder ``"wheel_wear"`` (``vehicle.add("wheel_wear", contact, law=..., ...)``): the
+    arguments of :func:`add_wheel_wear`; returns the wear process (in ``vehicle.processes``)."""
+    _, process = add_wheel_wear(
+        vehicle, contact_element, kwargs.pop("wheel_name", None), law, **kwargs
+    )
+    return process

@@ -50,8 +50,8 @@ from typing import Any
 
 import numpy as np
 
-from railmbs.core.contact_patch import ACTIVE, N_FIELDS, NORMAL_FORCE_N, WHEEL_ANGLE_RAD
 from railmbs.core.errors import InputError, NumericalInstabilityError
+from railmbs.rail.contact_patch import ACTIVE, N_FIELDS, NORMAL_FORCE_N, WHEEL_ANGLE_RAD
 
 #: Metres in 10⁴ km (unit of the reported rates).
 M_PER_10000_KM = 1.0e7
@@ -259,7 +259,7 @@ class ModelWearPlant(WearPlant):
             arr -= c.imag * tab[1]
 
     def _wear_profiles(self, t: float, x: np.ndarray) -> list[np.ndarray]:
-        from railmbs.plugins.wear_frictional_power.wheel_surface import radius_loss_m
+        from railmbs.plugins.wear_frictional_power.deposit import radius_loss_m
 
         m = self.model
         obs = self._scratch

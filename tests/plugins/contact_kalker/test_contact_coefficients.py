@@ -11,15 +11,11 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.contact_kalker import kalker_coefficients as kc
+from railmbs.rail import kalker as kc
 
 
 def _rows():
-    text = (
-        resources.files("railmbs.plugins.contact_kalker")
-        .joinpath("data/kalker_coefficients.csv")
-        .read_text()
-    )
+    text = resources.files("railmbs.rail").joinpath("data/kalker_coefficients.csv").read_text()
     lines = [line for line in text.splitlines() if not line.startswith("#")]
     return list(csv.DictReader(lines))
 

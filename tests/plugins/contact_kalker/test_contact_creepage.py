@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from railmbs.core.errors import InputError
 from railmbs.plugins.contact_kalker.creepage import creepages
-from railmbs.plugins.contact_kalker.radius_map import (
+from railmbs.rail.wheel_surface import (
     add_radius_map,
     out_of_round_map,
     radius_deviation,
@@ -215,12 +215,14 @@ def test_radius_map_helpers_and_errors():
     import railmbs
 
     v = railmbs.Vehicle()
-    name = add_radius_map(v, "w1", n_phi=36, order=3, amplitude_m=2e-5, phase_rad=0.1)
+    ws = add_radius_map(v, "w1", n_phi=36, order=3, amplitude_m=2e-5, phase_rad=0.1)
+    name = ws.state_name
     assert name == "radius_deviation_m.w1" == radius_map_name("w1")
+    assert ws.declare(v) is v.slow_states[name]  # the same surface again: no new state
     np.testing.assert_allclose(
         v.slow_states[name], 2e-5 * np.cos(3 * segment_centres_rad(36) + 0.1)
     )
-    with pytest.raises(InputError, match="exists already"):
+    with pytest.raises(InputError, match="declared already by WheelSurface"):
         add_radius_map(v, "w1")
     with pytest.raises(InputError, match="'order'"):
         out_of_round_map(10, 5, 1e-5)

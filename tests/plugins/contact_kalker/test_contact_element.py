@@ -15,15 +15,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import railmbs
-from railmbs.core import contact_patch as cp
 from railmbs.core.errors import InputError
 from railmbs.core.hookspecs import hookimpl
 from railmbs.core.registry import registry
 from railmbs.plugins.contact_kalker import element as wrc
 from railmbs.plugins.contact_kalker.geometry import ContactGeometry
-from railmbs.plugins.contact_kalker.kalker_coefficients import kalker_coefficients
 from railmbs.plugins.profiles import s1002_profile, uic60_profile
 from railmbs.plugins.profiles.pair import WheelRailPair
+from railmbs.rail import contact_patch as cp
+from railmbs.rail.kalker import kalker_coefficients
 
 R0 = 0.46
 G_STEEL = 2.1e11 / (2 * 1.28)
@@ -111,8 +111,8 @@ def wheelset_model(
     )
     wr = ws.add_marker("wheel_right", [0, -0.75, 0])
     wl = ws.add_marker("wheel_left", [0, 0.75, 0])
-    er = wrc.add_wheel_rail_contact(v, wr, rail_marker, side="right", name="right", **contact)
-    el = wrc.add_wheel_rail_contact(v, wl, rail_marker, side="left", name="left", **contact)
+    er = v.connect("wheel_rail_contact", wr, rail_marker, side="right", name="right", **contact)
+    el = v.connect("wheel_rail_contact", wl, rail_marker, side="left", name="left", **contact)
     model = v.compile()
     kin = model.kinematics(0.0, model.x0)
     return model, kin, er, el
@@ -361,7 +361,7 @@ def _connect(**kw):
     v = railmbs.Vehicle(speed_m_s=10.0)
     ws = v.add_body("ws", mass_kg=10.0, inertia_kg_m2=[1.0, 1.0, 1.0])
     m = ws.add_marker("w", [0, 0.75, 0])
-    params = {"side": "left", "speed_m_s": 10.0, **kw}
+    params = {"side": "left", **kw}
     return v, v.connect("wheel_rail_contact", m, v.track.marker("origin"), **params)
 
 
@@ -377,8 +377,10 @@ def _connect(**kw):
         ({"rail_profile": "nope"}, "'rail_profile'"),
         ({"gauge_m": 0.1}, "'gauge_m'"),
         ({"colour": "red"}, "'colour'"),
-        ({"radius_map": "radius_deviation_m.w"}, "'radius_map_n_phi'"),
-        ({"speed_m_s": None}, "'speed_m_s'"),
+        ({"wheel_surface": "radius_deviation_m.w"}, "'wheel_surface'"),
+        ({"tangential_parameters": {"nx": 0}}, "'nx'"),
+        ({"tangential_parameters": {"colour": 1}}, "'tangential_parameters'"),
+        ({"tangential": "linear", "fastsim_nx": 10}, "'fastsim_nx'"),
         ({"normal_damping_s_m": -1.0}, "'normal_damping_s_m'"),
     ],
 )
@@ -387,10 +389,22 @@ def test_bad_parameters_name_the_field(kw, field):
         _connect(**kw)
 
 
-def test_unknown_radius_map_is_reported_at_compile():
-    v, el = _connect(radius_map="radius_deviation_m.missing", radius_map_n_phi=36)
-    with pytest.raises(InputError, match="radius_deviation_m.missing"):
-        v.compile()
+def test_speed_comes_from_the_vehicle():
+    v, el = _connect()
+    assert el.params["speed_m_s"] == v.speed_m_s
+
+
+def test_a_second_surface_of_the_same_wheel_is_refused():
+    v, el = _connect(wheel_surface=railmbs.WheelSurface("w", 36))
+    m = v.body("ws").add_marker("other", [0, 0.75, 0])
+    with pytest.raises(InputError, match=r"declared already by WheelSurface\(wheel='w'"):
+        v.connect(
+            "wheel_rail_contact",
+            m,
+            v.track.marker("origin"),
+            side="left",
+            wheel_surface=railmbs.WheelSurface("w", 72),
+        )
 
 
 def test_force_element_types_hook():
@@ -418,10 +432,12 @@ def _map_model(samples, **kw):
     m = ws.add_marker("wheel_right", [0, -0.75, 0])
     extra = {}
     if samples is not None:
-        v.add_slow_state("radius_deviation_m.wr", samples)
-        extra["radius_map"] = "radius_deviation_m.wr"
-    el = wrc.add_wheel_rail_contact(
-        v, m, v.track.marker("origin"), side="right", name="c", **extra, **kw
+        n_y = kw.pop("n_y", 1)
+        extra["wheel_surface"] = railmbs.WheelSurface(
+            "wr", len(samples) // n_y, n_y, initial_m=samples, **kw
+        )
+    el = v.connect(
+        "wheel_rail_contact", m, v.track.marker("origin"), side="right", name="c", **extra
     )
     model = v.compile()
     model.kinematics(0.0, model.x0)
@@ -442,7 +458,7 @@ def test_radius_map_shifts_the_profile_radially():
     assert wrc.patch_records(m1, e1)[0, cp.NORMAL_FORCE_N] > rec0[cp.NORMAL_FORCE_N]
     # two strips centred at -10 mm and +10 mm of the wheel profile: linear in between
     strips = np.tile([0.0, 2e-5], 36)
-    m2, e2 = _map_model(strips, radius_map_n_y=2, radius_map_band_width_m=0.04)
+    m2, e2 = _map_model(strips, n_y=2, band_width_m=0.04)
     y_w = rec0[cp.Y_WHEEL_M]
     dr = 2e-5 * min(max((y_w + 0.02) / 0.02 - 0.5, 0.0), 1.0)
     pen2 = wrc.contact_extras(m2, e2)["penetration_m"][0]

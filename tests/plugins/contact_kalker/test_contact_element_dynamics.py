@@ -12,14 +12,14 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 import railmbs
-from railmbs.core import contact_patch as cp
 from railmbs.core.hookspecs import hookimpl
 from railmbs.core.registry import registry
 from railmbs.plugins.contact_kalker import element as wrc
 from railmbs.plugins.contact_kalker.geometry import ContactGeometry
-from railmbs.plugins.contact_kalker.radius_map import add_radius_map
 from railmbs.plugins.profiles import s1002_profile, uic60_profile
 from railmbs.plugins.profiles.pair import WheelRailPair
+from railmbs.rail import contact_patch as cp
+from railmbs.rail.wheel_surface import WheelSurface
 
 R0 = 0.46
 G = 9.81
@@ -65,8 +65,8 @@ def wheel_model(speed, spin=True, oor=None, damping=30.0):
     params = {"side": "right", "normal_damping_s_m": damping}
     if oor is not None:
         n_phi, order, amp = oor
-        params["radius_map"] = add_radius_map(v, "wheel", n_phi, order, amp)
-    el = wrc.add_wheel_rail_contact(v, w.marker("origin"), v.track.marker("origin"), **params)
+        params["wheel_surface"] = WheelSurface("wheel", n_phi, order=order, amplitude_m=amp)
+    el = v.connect("wheel_rail_contact", w.marker("origin"), v.track.marker("origin"), **params)
     return v.compile(), el
 
 
@@ -211,8 +211,8 @@ def test_wheelset_dropped_onto_the_track_settles_without_nan():
         locked=["x", "y", "rz"],
     )
     els = [
-        wrc.add_wheel_rail_contact(
-            v,
+        v.connect(
+            "wheel_rail_contact",
             ws.add_marker(f"wheel_{side}", [0, sign * 0.75, 0]),
             v.track.marker("origin"),
             side=side,

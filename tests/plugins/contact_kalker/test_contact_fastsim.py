@@ -22,7 +22,7 @@ from railmbs.plugins.contact_kalker.fastsim_reference import (
     classic_fastsim_core,
     classic_fastsim_numpy,
 )
-from railmbs.plugins.contact_kalker.kalker_coefficients import flexibilities, kalker_coefficients
+from railmbs.rail.kalker import flexibilities, kalker_coefficients
 
 G, NU, N, MU, V = 8.2e10, 0.28, 8.0e4, 0.3, 30.0
 EMPTY = np.zeros((0, 0, 7))

@@ -9,13 +9,13 @@ import pytest
 
 from railmbs.cli import main
 from railmbs.core.errors import InputError
-from railmbs.core.interfaces import TangentialContactModel
 from railmbs.core.registry import registry
 from railmbs.plugins.contact_kalker.fastsim import Fastsim
-from railmbs.plugins.contact_kalker.kalker_coefficients import flexibilities, kalker_coefficients
 from railmbs.plugins.contact_kalker.linear import LinearKalker
 from railmbs.plugins.contact_kalker.polach import Polach
-from railmbs.plugins.contact_kalker.testing import check_tangential_model
+from railmbs.rail.contracts import TangentialContactModel
+from railmbs.rail.kalker import flexibilities, kalker_coefficients
+from railmbs.testing.tangential_models import check_tangential_model
 
 CLI = [
     "creep",

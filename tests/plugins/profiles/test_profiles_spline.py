@@ -153,7 +153,7 @@ def test_bad_points_raise_input_error(y, z, kw, match):
 
 
 def test_spline_arrays_are_read_only_and_interface():
-    from railmbs.core.interfaces import Profile
+    from railmbs.rail.contracts import Profile
 
     y = np.linspace(0, 0.01, 6)
     prof = SplineProfile.from_points(y, y**2, name="p", kind="wheel")

@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.statics import static_equilibrium
 from railmbs.plugins.contact_kalker.element import patch_records
 from railmbs.plugins.studies_ice1.scenarios import ice1
+from railmbs.rail import contact_patch as cp
 
 WHEELS = ("wheel_left", "wheel_right")
 CHUNK_S = 1e-3

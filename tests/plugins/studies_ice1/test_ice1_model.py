@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.linearize import modes
 from railmbs.core.results import Result
 from railmbs.core.runner import execute
 from railmbs.core.statics import static_equilibrium
 from railmbs.plugins.studies_ice1 import parameters as P
 from railmbs.plugins.studies_ice1.scenarios import _named, ice1
+from railmbs.rail import contact_patch as cp
 
 REFERENCE = Path(__file__).with_name("data") / "short_runs_reference.json"
 #: short-run settings: 2 windows of 2 revolutions each (fast), everything else as in the files

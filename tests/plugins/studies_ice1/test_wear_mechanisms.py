@@ -23,20 +23,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.results import Result
 from railmbs.core.runner import execute
 from railmbs.core.statics import static_equilibrium
 from railmbs.plugins.contact_kalker.element import patch_records
-from railmbs.plugins.contact_kalker.kalker_coefficients import kalker_coefficients
 from railmbs.plugins.studies_ice1 import parameters as P
 from railmbs.plugins.studies_ice1.scenarios import ice1
+from railmbs.plugins.wear_frictional_power.deposit import DENSITY_KG_M3
 from railmbs.plugins.wear_frictional_power.krause_poll import (
     K_MILD_KG_PER_J,
     K_SEVERE_KG_PER_J,
     THRESHOLD_W_M2,
 )
-from railmbs.plugins.wear_frictional_power.wheel_surface import DENSITY_KG_M3
+from railmbs.rail import contact_patch as cp
+from railmbs.rail.kalker import kalker_coefficients
 
 sys.path.insert(0, str(Path(__file__).parent))  # the short-run helpers of test_ice1_model
 

@@ -9,12 +9,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.errors import InputError
 from railmbs.plugins.wear_archard.archard import Archard, cell_mass_rate
 from railmbs.plugins.wear_archard.kth_map import KTH_RANGES, WearMap
 from railmbs.plugins.wear_archard.usfd import USFD
 from railmbs.plugins.wear_frictional_power.testing import check_wear_law, operating_point_patch
+from railmbs.rail import contact_patch as cp
 
 H, RHO, N = 2.8e9, 7800.0, 1e5
 

@@ -6,9 +6,9 @@ import pytest
 from numba import njit
 
 import railmbs
-from railmbs.core import contact_patch as cp
 from railmbs.plugins.wear_frictional_power.krause_poll import KrausePoll
 from railmbs.plugins.wear_frictional_power.testing import check_wear_law, operating_point_patch
+from railmbs.rail import contact_patch as cp
 
 
 @pytest.fixture(autouse=True)

@@ -9,10 +9,10 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 import railmbs
-from railmbs.core import contact_patch as cp
 from railmbs.core.errors import InputError
 from railmbs.plugins.wear_frictional_power.krause_poll import KrausePoll
 from railmbs.plugins.wear_frictional_power.testing import operating_point_patch
+from railmbs.rail import contact_patch as cp
 
 
 @pytest.fixture(autouse=True)

@@ -19,12 +19,14 @@ from hypothesis import strategies as st
 from numba import njit
 
 import railmbs
-from railmbs.core import contact_patch as cp
 from railmbs.core.hookspecs import hookimpl
-from railmbs.core.interfaces import ForceElementType, SlowProcess, WearLaw
+from railmbs.core.interfaces import ForceElementType, SlowProcess
 from railmbs.core.scenario import Scenario
 from railmbs.core.vehicle import Vehicle
 from railmbs.plugins.wear_frictional_power.process import add_wheel_wear, wear_window_s
+from railmbs.rail import contact_patch as cp
+from railmbs.rail.contracts import WearLaw
+from railmbs.rail.wheel_surface import WheelSurface
 
 TWO_PI = 2.0 * math.pi
 R0 = 0.46  # nominal wheel radius [m]
@@ -123,8 +125,8 @@ class TablePatchType(ForceElementType):
 
     def pack(self, params, markers, aux_offset, slow_offsets):
         table = np.asarray(params["table"], dtype=float).reshape(-1, T_FIELDS)
-        name = params.get("radius_map") or ""
-        moff = slow_offsets[name] if name else -1
+        surface = params.get("wheel_surface")
+        moff = slow_offsets[surface.state_name] if surface is not None else -1
         ints = np.array(
             [
                 markers[0],
@@ -263,6 +265,14 @@ def build_model(
         rotation_sequence="zxy",
         locked=["x", "y", "z", "rz", "rx"],
     )
+    surface = WheelSurface(
+        "left",
+        n_phi,
+        radius_m=R0,
+        band_width_m=band_width_m,
+        order=initial_order,
+        amplitude_m=initial_amplitude_m,
+    )
     contact = v.connect(
         "test_table_patch",
         ws.marker("origin"),
@@ -273,7 +283,7 @@ def build_model(
         speed_m_s=V0,
         table_dt_s=dt,
         beta_per_m=beta_per_m,
-        radius_map="radius_deviation_m.left" if beta_per_m else "",
+        wheel_surface=surface if beta_per_m else None,
         n_phi=n_phi,
         gate_lo_rad=gate[0],
         gate_hi_rad=gate[1],
@@ -287,15 +297,11 @@ def build_model(
             "left",
             law,
             law_parameters=law_parameters,
-            n_phi=n_phi,
-            radius_m=R0,
-            band_width_m=band_width_m,
+            wheel_surface=surface,
             width_mode=width_mode,
             c_w=c_w,
             revolutions_per_update=n_bar,
             n_patches=n_patches,
-            initial_order=initial_order,
-            initial_amplitude_m=initial_amplitude_m,
         )
     window_s = wear_window_s(R0, V0, revs_per_window, dt)
     return Scenario(

@@ -23,8 +23,8 @@ from railmbs.core.errors import InputError, NumericalInstabilityError
 from railmbs.core.results import Result, ResultWriter
 from railmbs.core.scenario import build
 from railmbs.core.vehicle import Vehicle
+from railmbs.plugins.wear_frictional_power.deposit import SegmentResolutionWarning
 from railmbs.plugins.wear_frictional_power.process import add_wheel_wear
-from railmbs.plugins.wear_frictional_power.wheel_surface import SegmentResolutionWarning
 
 
 def execute(*args, **kwargs):

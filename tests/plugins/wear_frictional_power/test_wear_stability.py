@@ -119,10 +119,14 @@ def test_closed_form_growth_patterns_transfer(order, omega, sense, kx, offset, a
     o = res.orders[0]
     expect = {pat: closed_form(p, order, pat, a_m) for pat in (+1, -1)}
     got = dict(zip(o.pattern, range(2)))
-    if kx == 0.0 or abs(expect[1][0] - expect[-1][0]) < 1e-4 * abs(expect[1][0]):
-        # repeated eigenvalue: every pattern is an eigenvector, compare the rates only
+    split = abs(expect[1][0] - expect[-1][0]) / abs(expect[1][0])
+    if kx == 0.0 or split < 1e-4:
+        # (nearly) repeated eigenvalue: every pattern is (nearly) an eigenvector, compare the
+        # rates only, within the split of the two closed-form rates
         for k in range(2):
-            assert o.growth_rate_per_10000_km[k] == pytest.approx(expect[1][0].real * 1e7, rel=1e-5)
+            assert o.growth_rate_per_10000_km[k] == pytest.approx(
+                expect[1][0].real * 1e7, rel=1e-5 + 2 * split
+            )
         return
     assert set(got) == {"in-phase", "anti-phase"}, o.pattern
     for name, pat in (("in-phase", +1), ("anti-phase", -1)):

@@ -9,16 +9,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railmbs.core import contact_patch as cp
 from railmbs.core.errors import InputError
-from railmbs.plugins.wear_frictional_power.krause_poll import KrausePoll
-from railmbs.plugins.wear_frictional_power.wheel_surface import (
+from railmbs.plugins.wear_frictional_power.deposit import (
     SegmentResolutionWarning,
-    WheelSurface,
+    SurfaceAccumulator,
     deposit_patch,
     min_segments,
     radius_loss_m,
 )
+from railmbs.plugins.wear_frictional_power.krause_poll import KrausePoll
+from railmbs.rail import contact_patch as cp
 
 RHO = 7800.0
 R = 0.46
@@ -43,7 +43,7 @@ def _steady_rolling(width_mode, band_width_m=0.03):
     p_r = 8000.0 * 1e-3 * v0  # 560 W -> P/A = 5.9e6 W/m^2: severe
     rate = float(law.kernel(rec, law.parameters()))
     assert rate == pytest.approx(2.1e-9 * p_r, rel=1e-12)
-    ws = WheelSurface(n_phi, R, band_width_m=band_width_m, width_mode=width_mode, a_m=a)
+    ws = SurfaceAccumulator(n_phi, R, band_width_m=band_width_m, width_mode=width_mode, a_m=a)
     for i in range(steps_per_rev * revolutions):
         rec[cp.WHEEL_ANGLE_RAD] = (i * 2 * math.pi / steps_per_rev) % (2 * math.pi)
         deposit_patch(rate * dt, rec, dt, R, 1.0, ws.y0_m, ws.dy_m, ws.seg_mass, ws.seg_mpw)
@@ -66,7 +66,7 @@ def test_steady_rolling_is_uniform_and_matches_eq_18(width_mode):
 def test_single_pulse_fills_the_swept_segments_with_trapezoid_shares():
     n_phi = 100
     dth = 2 * math.pi / n_phi
-    ws = WheelSurface(n_phi, R, band_width_m=0.02)
+    ws = SurfaceAccumulator(n_phi, R, band_width_m=0.02)
     a = 1.5 * dth * R  # patch length 2a = 3 segments; moves by one segment per step
     phi0 = 10 * dth + 1.5 * dth  # support starts at the edge of segment 10
     dm = 2e-7
@@ -95,7 +95,7 @@ def test_pulse_touches_only_segments_under_the_swept_support(n_phi, phi, dphi, a
     # skip supports that end within round-off of a segment edge
     if min(abs(edges_lo - round(edges_lo)), abs(edges_hi - round(edges_hi))) < 1e-6:
         return
-    ws = WheelSurface(n_phi, R, band_width_m=0.02)
+    ws = SurfaceAccumulator(n_phi, R, band_width_m=0.02)
     ws.deposit(dm, phi, phi + dphi, a, 3e-3)
     touched = {int(j) % n_phi for j in range(math.floor(edges_lo), math.ceil(edges_hi))}
     m = ws.seg_mass[:, 0]
@@ -125,7 +125,7 @@ deposits = st.lists(
 @given(deposits, st.integers(1, 300), st.integers(1, 6))
 def test_mass_balance_and_monotone_accumulation(steps, n_phi, n_y):
     mode = "contact" if n_y == 1 else "band"
-    ws = WheelSurface(n_phi, R, band_width_m=0.04, n_y=n_y, width_mode="band")
+    ws = SurfaceAccumulator(n_phi, R, band_width_m=0.04, n_y=n_y, width_mode="band")
     total = 0.0
     for dm, phi, dphi, a, y, b in steps:
         before = ws.seg_mass.copy()
@@ -155,8 +155,8 @@ def test_mass_balance_and_monotone_accumulation(steps, n_phi, n_y):
 def test_shifting_the_pulses_shifts_the_map(n_phi, shift, angles):
     dth = 2 * math.pi / n_phi
     a, dphi = 2.3 * dth * R, 0.7 * dth
-    base = WheelSurface(n_phi, R)
-    moved = WheelSurface(n_phi, R)
+    base = SurfaceAccumulator(n_phi, R)
+    moved = SurfaceAccumulator(n_phi, R)
     for i, phi in enumerate(angles):
         dm = 1e-6 * (1 + i)
         base.deposit(dm, phi, phi + dphi, a, 4e-3)
@@ -166,7 +166,7 @@ def test_shifting_the_pulses_shifts_the_map(n_phi, shift, angles):
 
 
 def test_lateral_strips_take_the_overlap_share():
-    ws = WheelSurface(12, R, band_width_m=0.04, n_y=4, y0_m=-0.02, width_mode="band")
+    ws = SurfaceAccumulator(12, R, band_width_m=0.04, n_y=4, y0_m=-0.02, width_mode="band")
     # box [-0.005, 0.005] over strips [-0.01, 0) and [0, 0.01): half each
     ws.deposit(1.0, 0.1, 0.1, 1e-3, 5e-3, 0.0)
     assert ws.seg_mass.sum(axis=0) == pytest.approx([0.0, 0.5, 0.5, 0.0], abs=1e-15)
@@ -178,7 +178,7 @@ def test_lateral_strips_take_the_overlap_share():
 
 def test_backwards_rolling_sweeps_decreasing_angles():
     n_phi = 50
-    ws = WheelSurface(n_phi, R)
+    ws = SurfaceAccumulator(n_phi, R)
     rec = cp.make(wheel_angle_rad=0.5, speed_m_s=10.0, a_m=1e-3, b_m=4e-3)
     dt = 0.02  # |V0| dt / r = 0.435 rad
     deposit_patch(1.0, rec, dt, R, -1.0, ws.y0_m, ws.dy_m, ws.seg_mass, ws.seg_mpw)
@@ -196,10 +196,10 @@ def test_backwards_rolling_sweeps_decreasing_angles():
 def test_resolution_warning_names_the_minimum():
     assert min_segments(R, 6e-3) == 241  # ceil(pi * 0.46 / 0.006)
     with pytest.warns(SegmentResolutionWarning, match="n_phi >= 241"):
-        WheelSurface(100, R, a_m=6e-3)
+        SurfaceAccumulator(100, R, a_m=6e-3)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        WheelSurface(241, R, a_m=6e-3)
+        SurfaceAccumulator(241, R, a_m=6e-3)
 
 
 @pytest.mark.parametrize(
@@ -215,9 +215,9 @@ def test_resolution_warning_names_the_minimum():
 def test_bad_surface_parameters(kwargs, field):
     kw = {"radius_m": R, **kwargs}
     with pytest.raises(InputError, match=field):
-        WheelSurface(**kw)
+        SurfaceAccumulator(**kw)
 
 
 def test_negative_mass_rejected():
     with pytest.raises(InputError, match="dm_kg"):
-        WheelSurface(10, R).deposit(-1.0, 0.0, 0.1, 1e-3, 1e-3)
+        SurfaceAccumulator(10, R).deposit(-1.0, 0.0, 0.1, 1e-3, 1e-3)

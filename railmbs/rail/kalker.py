@@ -39,11 +39,7 @@ _RATIO_MAX = 100.0  # a/b above this is clamped
 
 def _load_table() -> tuple[np.ndarray, np.ndarray]:
     """Read the CSV; return abscissae t = ln(a/b) (19,) and ln C of shape (3 coeffs, 3 nu, 19)."""
-    text = (
-        resources.files("railmbs.plugins.contact_kalker")
-        .joinpath("data/kalker_coefficients.csv")
-        .read_text()
-    )
+    text = resources.files("railmbs.rail").joinpath("data/kalker_coefficients.csv").read_text()
     rows = [r for r in csv.reader(line for line in text.splitlines() if not line.startswith("#"))]
     header, body = rows[0], rows[1:]
     col = {name: i for i, name in enumerate(header)}

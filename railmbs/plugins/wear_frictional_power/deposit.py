@@ -41,14 +41,14 @@ import warnings
 import numpy as np
 from numba import njit
 
-from railmbs.core.contact_patch import (
+from railmbs.core.errors import InputError, require_finite, require_positive
+from railmbs.rail.contact_patch import (
     A_M,
     B_M,
     SPEED_M_S,
     WHEEL_ANGLE_RAD,
     Y_WHEEL_M,
 )
-from railmbs.core.errors import InputError, require_finite, require_positive
 
 #: Density of wheel steel [kg/m^3] (typical value for carbon steels, e.g. EN 13262 wheels).
 DENSITY_KG_M3 = 7800.0
@@ -300,7 +300,7 @@ def radius_loss_m(
     )
 
 
-class WheelSurface:
+class SurfaceAccumulator:
     """Accumulators of one wheel's running surface (Python face of :func:`deposit`).
 
     Parameters

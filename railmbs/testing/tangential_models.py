@@ -1,7 +1,7 @@
-"""Contract check of tangential contact models (re-exported from :mod:`railmbs.testing`).
+"""Contract check of tangential contact models (:func:`railmbs.testing.check_tangential_model`).
 
 :func:`check_tangential_model` runs hypothesis-based properties that every model registered
-through ``railmbs_contact_models`` as a :class:`~railmbs.core.interfaces.TangentialContactModel`
+through ``railmbs_contact_models`` as a :class:`~railmbs.rail.contracts.TangentialContactModel`
 must satisfy (sign convention: forces on the wheel oppose creepage):
 
 1. antisymmetry: reversing all creepages reverses ``fx_n``, ``fy_n``, ``mz_n_m`` and keeps
@@ -11,7 +11,10 @@ must satisfy (sign convention: forces on the wheel oppose creepage):
 4. the linear limit: for small pure longitudinal, lateral and spin creepage the forces match
    Kalker's linear theory ``Fx = -G ab C11 xi``, ``Fy = -G ab C22 eta - G (ab)^1.5 C23 phi``
    (Kalker 1967, coefficients of Kalker 1990) within ``rtol_linear``;
-5. zero normal force (lifted wheel) gives zero forces, not NaN; zero creepage gives zero forces.
+5. zero normal force (lifted wheel) gives zero forces, not NaN; zero creepage gives zero forces;
+6. the compiled face: ``type(model).kernel`` is a module-level ``@njit`` function (the contact
+   element calls it in the compiled loop) and returns what ``solve`` returns for the same inputs
+   with ``model.parameters()``.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from .kalker_coefficients import kalker_coefficients
+from railmbs.rail.kalker import kalker_coefficients
 
 _KEYS = ("fx_n", "fy_n", "mz_n_m", "frictional_power_w")
 
@@ -131,6 +134,25 @@ def check_tangential_model(
         assert all(abs(z[k]) <= 1e-12 * mu * n for k in ("fx_n", "fy_n")), z
         assert np.isfinite([z[k] for k in _KEYS]).all(), z
 
+    @cfg
+    @given(geometry, creep, creep, creep)
+    def compiled_equals_python(geo, xn, en, pn):
+        a, b, n, mu, nu, xi, eta, phi = normalised(geo, xn, en, pn)
+        p = _solve(model, a, b, xi, eta, phi, n, mu, g_pa, nu, speed)
+        out = kernel(a, b, xi, eta, phi, n, mu, g_pa, nu, speed, par)
+        assert len(out) == 5, f"{name}.kernel must return 5 values, got {len(out)}"
+        for key, value in zip(_KEYS, out[:4]):
+            assert math.isclose(value, p[key], rel_tol=1e-9, abs_tol=1e-9 * mu * n), (key, p, out)
+
+    from railmbs.core.specialise import kernel_location
+
+    name = type(model).__name__
+    kernel = getattr(type(model), "kernel", None)
+    if kernel is None:
+        raise AssertionError(f"{name} has no compiled kernel (class attribute 'kernel')")
+    kernel_location(kernel, f"tangential model {name}")
+    par = np.asarray(model.parameters(), dtype=np.float64).reshape(-1)
     antisymmetric_and_dissipative()
     linear_limit()
     lifted_wheel()
+    compiled_equals_python()

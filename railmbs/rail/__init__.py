@@ -1,0 +1,24 @@
+"""railmbs.rail: the rail contracts shared by contact, wear and profile plugins.
+
+Importable names: :class:`Profile`, :class:`TangentialContactModel`, :class:`WearLaw`
+(:mod:`.contracts`), :class:`WheelSurface` (:mod:`.wheel_surface`), the contact-patch record
+layout :mod:`.contact_patch` (``contact_patch.FX_N`` ...) and Kalker's coefficients
+(:func:`kalker_coefficients`, compiled :func:`kalker_c_nb`; :mod:`.kalker`).
+"""
+
+from __future__ import annotations
+
+from railmbs.rail import contact_patch
+from railmbs.rail.contracts import Profile, TangentialContactModel, WearLaw
+from railmbs.rail.kalker import kalker_c_nb, kalker_coefficients
+from railmbs.rail.wheel_surface import WheelSurface
+
+__all__ = [
+    "Profile",
+    "TangentialContactModel",
+    "WearLaw",
+    "WheelSurface",
+    "contact_patch",
+    "kalker_c_nb",
+    "kalker_coefficients",
+]
