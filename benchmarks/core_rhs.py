@@ -173,14 +173,13 @@ def main() -> None:
     agree = float(np.max(np.abs(xd - xd_ref)) / max(1.0, np.max(np.abs(xd_ref))))
     # compiled RHS: time many evaluations inside one compiled call-free loop of calls
     out = np.zeros_like(x)
-    ev = model.kernels.evaluate
-    args = model._args
+    ev = model.evaluate_into
     for _ in range(1000):
-        ev(0.0, x, out, *args)
+        ev(0.0, x, out)
     n = 20000
     t = time.perf_counter()
     for _ in range(n):
-        ev(0.0, x, out, *args)
+        ev(0.0, x, out)
     per_call_py = (time.perf_counter() - t) / n
     # RK4 steps in one compiled loop (no Python per step); RHS cost = step / 4
     xs = x.copy()

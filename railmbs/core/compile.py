@@ -17,6 +17,7 @@ import numpy as np
 from railmbs.core.codegen import generate_source, load_generated, profile_slots
 from railmbs.core.deep_stack import call_with_deep_stack
 from railmbs.core.errors import InputError, NumericalInstabilityError
+from railmbs.core.integrators import drivers, evaluate, observe_once
 from railmbs.core.precompile import precompile
 from railmbs.core.registry import registry
 from railmbs.core.specialise import binding_key, specialise
@@ -272,6 +273,8 @@ class CompiledModel:
             ]
         self.source = generate_source(bsrc, fsrc, osrc, profile=profile)
         self.kernels = load_generated(self.source)
+        #: the model's compiled drivers (railmbs.core.integrators with rhs/observe bound in)
+        self.drivers = drivers(self.kernels)
         #: profiling build: names of the cycle counters in :attr:`profile` (per group: body
         #: types, force-element types; observers; the RK4 driver in all), zeroed by the caller
         self.profile_slots: list[str] = (
@@ -301,8 +304,13 @@ class CompiledModel:
         x = self.x0.copy()
         jobs = self.kernels.kernel_jobs(0.0, 0.0, x, xd, self.obs, *self._args)
         self.precompiled = precompile(jobs)
-        call_with_deep_stack(self.kernels.evaluate, 0.0, x, xd, *self._args)
+        call_with_deep_stack(self.evaluate_into, 0.0, x, xd)
         self.compile_s = time.perf_counter() - t_start
+
+    def evaluate_into(self, t_s: float, x: np.ndarray, xd: np.ndarray) -> None:
+        """One right-hand-side evaluation ``x' = f(t, x)`` into ``xd`` (compiled; the records
+        and the kinematics of the evaluation stay in the model's arrays)."""
+        evaluate(self.drivers["run_rk4"], t_s, x, xd, self._args)
 
     # ------------------------------------------------------------------ state access
     def slow_state(self, name: str) -> np.ndarray:
@@ -343,7 +351,7 @@ class CompiledModel:
         """Right-hand side x' = f(t, x) of the first-order system (one compiled call)."""
         x = np.ascontiguousarray(x, dtype=float).copy()
         xd = np.zeros_like(x)
-        self.kernels.evaluate(float(t_s), x, xd, *self._args)
+        self.evaluate_into(float(t_s), x, xd)
         return xd
 
     def observe(
@@ -359,7 +367,7 @@ class CompiledModel:
         if out is None:
             out = np.zeros_like(self.obs)
         x = np.ascontiguousarray(x, dtype=float)
-        self.kernels.observe_once(float(t_s), float(dt_s), x, out, *self._args)
+        observe_once(self.drivers["run_rk4"], float(t_s), float(dt_s), x, out, self._args)
         return out
 
     def kinematics(self, t_s: float, x: np.ndarray) -> dict[str, np.ndarray]:
@@ -490,7 +498,7 @@ class CompiledModel:
             every = every if nsteps > 0 else 1
             out_t = np.zeros(max(nout, 1))
             out_x = np.zeros((max(nout, 1), x.size))
-            status, steps, nw = self.kernels.run_rk4(
+            status, steps, nw = self.drivers["run_rk4"](
                 float(t0_s), float(dt_s), nsteps, x, every, out_t, out_x, self.obs, *self._args
             )
             t_end = t0_s + steps * dt_s
@@ -504,7 +512,7 @@ class CompiledModel:
             out_x = np.zeros((nout, x.size))
             order = 5 if method == "dopri5" else 2
             h0 = step0_s if step0_s else self._initial_step(t0_s, x, rtol, atol, span, order)
-            run = self.kernels.run_dopri5 if method == "dopri5" else self.kernels.run_ros2
+            run = self.drivers["run_dopri5" if method == "dopri5" else "run_ros2"]
             status, steps, nw, hnext, t_end, nrej = run(
                 float(t0_s),
                 float(t1_s),

@@ -49,9 +49,18 @@ def disabled_plugins() -> set[str]:
 
 
 def _new_manager(load_entry_points: bool = True) -> pluggy.PluginManager:
+    from railmbs.core import essentials
+
     pm = pluggy.PluginManager(hookspecs.PROJECT_NAME)
     pm.add_hookspecs(hookspecs)
-    for name in disabled_plugins():
+    blocked = disabled_plugins()
+    if essentials.NAME in blocked:
+        raise PluginError(
+            "RAILMBS_DISABLE_PLUGINS: plugin 'core' (the rigid body and gravity of the MBS "
+            "engine) cannot be disabled"
+        )
+    pm.register(essentials, name=essentials.NAME)
+    for name in blocked:
         pm.set_blocked(name)
     if load_entry_points:
         try:

@@ -21,7 +21,8 @@ def test_builtin_plugins_are_entry_points():
     names = {ep.name for ep in entry_points(group="railmbs")}
     assert {"builtin_elements", "demo"} <= names
     r = railmbs.registry()
-    assert r.owner("body_types", "rigid") == "builtin_elements"
+    assert r.owner("body_types", "rigid") == "core"
+    assert r.owner("force_elements", "gravity") == "core"
     assert r.owner("force_elements", "spring_damper") == "builtin_elements"
 
 
@@ -102,7 +103,8 @@ def test_cli_plugins_json_shape():
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     entry = {p["name"]: p for p in data["plugins"]}
-    assert "rigid" in entry["builtin_elements"]["provides"]["body_types"]
+    assert "rigid" in entry["core"]["provides"]["body_types"]
+    assert "spring_damper" in entry["builtin_elements"]["provides"]["force_elements"]
     for p in data["plugins"]:
         assert set(p) >= {"name", "version", "provides"}
 
@@ -112,6 +114,17 @@ def test_disable_plugins_env_blocks_by_name():
     assert out.returncode == 0, out.stderr
     names = [p["name"] for p in json.loads(out.stdout)["plugins"]]
     assert "demo" not in names and "builtin_elements" in names
+
+
+def test_the_engine_keeps_rigid_bodies_and_gravity():
+    out = _cli("plugins", "--json", env={"RAILMBS_DISABLE_PLUGINS": "builtin_elements"})
+    assert out.returncode == 0, out.stderr
+    entry = {p["name"]: p for p in json.loads(out.stdout)["plugins"]}
+    assert "builtin_elements" not in entry
+    assert entry["core"]["provides"] == {"body_types": ["rigid"], "force_elements": ["gravity"]}
+    out = _cli("plugins", "--json", env={"RAILMBS_DISABLE_PLUGINS": "core"})
+    assert out.returncode != 0
+    assert "cannot be disabled" in out.stderr and "\n" not in out.stderr.strip()
 
 
 def test_fresh_registry_after_reset():
