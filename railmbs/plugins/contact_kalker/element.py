@@ -59,6 +59,7 @@ from numba import njit
 from railmbs.core.cycles import cycles
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import ForceElementType
+from railmbs.core.layout import Layout
 from railmbs.rail import contact_patch as cp
 from railmbs.rail.contracts import Profile
 from railmbs.rail.wheel_surface import WheelSurface, radius_deviation_nb
@@ -114,24 +115,66 @@ N_MEMORY = M_CYC_SEARCH + 4
 
 STATUS_AXLE_VERTICAL = -3
 
-# float header of a packed element
-H_SIDE = 0
-H_PLACE = 1  # 13 floats
-H_ESTAR = 14
-H_G = 15
-H_NU = 16
-H_MU = 17
-H_V0 = 18
-H_DAMP = 19
-H_VMIN = 20
-H_MAP_Y0 = 21
-H_MAP_DY = 22
-N_HEAD = 23
+#: float header of a packed element (then the tangential model's parameters and the splines)
+HEAD = Layout(
+    "wheel_rail_contact float header",
+    [
+        ("side", 1, "+1 right, -1 left"),
+        ("place", 13, "placement of rail and wheel profiles (rail A, b, wheel A, b, r0)"),
+        ("estar", 1, "contact modulus E* [Pa] (Johnson 1985, eq. 4.22, equal bodies)"),
+        ("g", 1, "shear modulus G [Pa]"),
+        ("nu", 1, "Poisson's ratio [-]"),
+        ("mu", 1, "coefficient of friction [-]"),
+        ("v0", 1, "vehicle speed V0 [m/s]"),
+        ("damp", 1, "Hunt-Crossley alpha [s/m]"),
+        ("vmin", 1, "smallest speed dividing the creepages [m/s]"),
+        ("map_y0", 1, "wheel surface: start of the strips [m]"),
+        ("map_dy", 1, "wheel surface: strip width [m]"),
+    ],
+)
+H_SIDE = HEAD.side
+H_PLACE = HEAD.place
+H_ESTAR = HEAD.estar
+H_G = HEAD.g
+H_NU = HEAD.nu
+H_MU = HEAD.mu
+H_V0 = HEAD.v0
+H_DAMP = HEAD.damp
+H_VMIN = HEAD.vmin
+H_MAP_Y0 = HEAD.map_y0
+H_MAP_DY = HEAD.map_dy
+N_HEAD = HEAD.width
 
-# integer row
-I_WHEEL, I_RAIL, I_AUX, I_MAP, I_NPHI, I_NY = 0, 1, 2, 3, 4, 5
-I_TP, I_NTP = 6, 7  # the tangential model's parameters: offset and count in the float row
-I_WB, I_NWB, I_WC, I_RB, I_NRB, I_RC = 8, 9, 10, 11, 12, 13
+#: integer row of a packed element
+ROW = Layout(
+    "wheel_rail_contact integer row",
+    [
+        ("wheel", 1, "wheel marker index"),
+        ("rail", 1, "rail marker index"),
+        ("aux", 1, "first auxiliary output"),
+        ("map", 1, "offset of the wheel surface in the slow states (-1: round wheel)"),
+        ("nphi", 1, "wheel surface: segments"),
+        ("ny", 1, "wheel surface: strips"),
+        ("tp", 1, "tangential model's parameters: offset in the float row"),
+        ("ntp", 1, "... and count"),
+        ("wb", 1, "wheel spline breakpoints: offset"),
+        ("nwb", 1, "... and count"),
+        ("wc", 1, "wheel spline coefficients: offset"),
+        ("rb", 1, "rail spline breakpoints: offset"),
+        ("nrb", 1, "... and count"),
+        ("rc", 1, "rail spline coefficients: offset"),
+    ],
+)
+I_WHEEL, I_RAIL, I_AUX, I_MAP, I_NPHI, I_NY = (
+    ROW.wheel,
+    ROW.rail,
+    ROW.aux,
+    ROW.map,
+    ROW.nphi,
+    ROW.ny,
+)
+I_TP, I_NTP = ROW.tp, ROW.ntp
+I_WB, I_NWB, I_WC, I_RB, I_NRB, I_RC = ROW.wb, ROW.nwb, ROW.wc, ROW.rb, ROW.nrb, ROW.rc
 
 
 @njit(cache=True)
@@ -582,20 +625,21 @@ class WheelRailContactType(ForceElementType):
         rb, rc = (np.asarray(a, dtype=float) for a in pair.rail.spline_arrays())
         e_mod = params["young_pa"]
         nu = params["poisson"]
-        head = np.zeros(N_HEAD)
-        head[H_SIDE] = 1.0 if params["side"] == "right" else -1.0
-        head[H_PLACE : H_PLACE + 13] = self.placement(params)
-        head[H_ESTAR] = e_mod / (2.0 * (1.0 - nu * nu))  # Johnson 1985, eq. 4.22, equal bodies
-        head[H_G] = e_mod / (2.0 * (1.0 + nu))
-        head[H_NU] = nu
-        head[H_MU] = params["mu"]
-        head[H_V0] = params["speed_m_s"]
-        head[H_DAMP] = params["normal_damping_s_m"]
-        head[H_VMIN] = params["min_speed_m_s"]
         ws = params["wheel_surface"]
         n_phi, n_y = (ws.n_phi, ws.n_y) if ws is not None else (0, 1)
-        head[H_MAP_Y0] = ws.y0_m if ws is not None else 0.0
-        head[H_MAP_DY] = ws.dy_m if ws is not None else 1.0
+        head = HEAD.pack(
+            side=1.0 if params["side"] == "right" else -1.0,
+            place=self.placement(params),
+            estar=e_mod / (2.0 * (1.0 - nu * nu)),  # Johnson 1985, eq. 4.22, equal bodies
+            g=e_mod / (2.0 * (1.0 + nu)),
+            nu=nu,
+            mu=params["mu"],
+            v0=params["speed_m_s"],
+            damp=params["normal_damping_s_m"],
+            vmin=params["min_speed_m_s"],
+            map_y0=ws.y0_m if ws is not None else 0.0,
+            map_dy=ws.dy_m if ws is not None else 1.0,
+        )
         tpar = np.asarray(params["tangential_model"].parameters(), dtype=float).reshape(-1)
         o_tp = N_HEAD
         o_wb = o_tp + tpar.size
@@ -611,10 +655,24 @@ class WheelRailContactType(ForceElementType):
                     f"is not declared; slow states: {', '.join(slow_offsets) or '(none)'}"
                 )
             moff = int(slow_offsets[ws.state_name])
-        row = [markers[0], markers[1], aux_offset, moff, n_phi, n_y]
-        row += [o_tp, tpar.size]
-        row += [o_wb, wb.size, o_wc, o_rb, rb.size, o_rc]  # I_WB .. I_RC
-        return np.array(row, dtype=np.int64), floats
+        row = ROW.pack(
+            np.int64,
+            wheel=markers[0],
+            rail=markers[1],
+            aux=aux_offset,
+            map=moff,
+            nphi=n_phi,
+            ny=n_y,
+            tp=o_tp,
+            ntp=tpar.size,
+            wb=o_wb,
+            nwb=wb.size,
+            wc=o_wc,
+            rb=o_rb,
+            nrb=rb.size,
+            rc=o_rc,
+        )
+        return row, floats
 
 
 def force_element_types() -> dict[str, ForceElementType]:

@@ -34,6 +34,7 @@ from numba import njit
 
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import ObserverType
+from railmbs.core.layout import Layout
 from railmbs.core.specialise import kernel_location
 from railmbs.plugins.wear_frictional_power.deposit import deposit_patch
 from railmbs.plugins.wear_frictional_power.krause_poll import kernel as _law
@@ -42,11 +43,33 @@ from railmbs.rail.contact_patch import N_FIELDS
 #: Name of the observer type.
 TYPE_NAME = "wheel_wear"
 
-# row layout
-OI_AUX, OI_NPATCH, OI_OBS, OI_NPHI, OI_NY, OI_NPAR, OI_DIR = range(7)
-N_OI = 7
-OF_RADIUS, OF_Y0, OF_DY = range(3)
-OF_PAR = 3
+#: integer row of one observed wheel
+INT_ROW = Layout(
+    "wheel_wear integer row",
+    [
+        ("aux", 1, "aux index of the wheel's first record"),
+        ("npatch", 1, "number of consecutive records (patches)"),
+        ("obs", 1, "offset of the accumulators"),
+        ("nphi", 1, "segments around the wheel"),
+        ("ny", 1, "strips across the wheel"),
+        ("npar", 1, "number of law parameters"),
+        ("dir", 1, "+1 / -1: sense of the patch over the wheel angle"),
+    ],
+)
+#: float row head of one observed wheel (the law's parameters follow)
+FLOAT_HEAD = Layout(
+    "wheel_wear float row",
+    [
+        ("radius", 1, "nominal radius r0 [m]"),
+        ("y0", 1, "start of the strips [m]"),
+        ("dy", 1, "strip width [m]"),
+    ],
+)
+OI_AUX, OI_NPATCH, OI_OBS = INT_ROW.aux, INT_ROW.npatch, INT_ROW.obs
+OI_NPHI, OI_NY, OI_NPAR, OI_DIR = INT_ROW.nphi, INT_ROW.ny, INT_ROW.npar, INT_ROW.dir
+N_OI = INT_ROW.width
+OF_RADIUS, OF_Y0, OF_DY = FLOAT_HEAD.radius, FLOAT_HEAD.y0, FLOAT_HEAD.dy
+OF_PAR = FLOAT_HEAD.width
 
 
 @njit(cache=True)
@@ -138,21 +161,18 @@ class WheelWearObserverType(ObserverType):
         if aux_offsets[0] < 0:
             raise InputError(f"{item}: field 'sources' element writes no auxiliary outputs")
         par = np.asarray(params["law_parameters"], dtype=float).reshape(-1)
-        ints = np.array(
-            [
-                aux_offsets[0] + int(params["first_patch"]) * N_FIELDS,
-                int(params["n_patches"]),
-                obs_offset,
-                int(params["n_phi"]),
-                int(params["n_y"]),
-                par.size,
-                1 if params.get("direction", 1) >= 0 else -1,
-            ],
-            dtype=np.int64,
+        ints = INT_ROW.pack(
+            np.int64,
+            aux=aux_offsets[0] + int(params["first_patch"]) * N_FIELDS,
+            npatch=int(params["n_patches"]),
+            obs=obs_offset,
+            nphi=int(params["n_phi"]),
+            ny=int(params["n_y"]),
+            npar=par.size,
+            dir=1 if params.get("direction", 1) >= 0 else -1,
         )
-        floats = np.concatenate(
-            ([float(params["radius_m"]), float(params["y0_m"]), float(params["dy_m"])], par)
-        )
+        head = FLOAT_HEAD.pack(radius=params["radius_m"], y0=params["y0_m"], dy=params["dy_m"])
+        floats = np.concatenate((head, par))
         return ints, floats
 
 
