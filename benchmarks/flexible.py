@@ -25,11 +25,11 @@ from scipy.spatial.transform import Rotation
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the working tree's railmbs
 
 import railmbs  # noqa: E402
-from railmbs.plugins.bodies_flexible.beam import build_fe_model  # noqa: E402
-from railmbs.plugins.bodies_flexible.campbell import campbell_diagram, kmh_to_rad_s
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model  # noqa: E402
+from railmbs.plugins.bodies_flexible.beam.campbell import campbell_diagram, kmh_to_rad_s
 from railmbs.plugins.bodies_flexible.fembs import FEModel, select_rotor_modes, shape_integrals
 from railmbs.plugins.bodies_flexible.modes import modal_analysis
-from railmbs.plugins.bodies_flexible.wheelset import ice1_ba14_geometry
+from railmbs.plugins.studies_ice1.wheelset import ice1_ba14_geometry
 
 
 # ----------------------------------------------------------------------------- reference

@@ -25,15 +25,15 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the working tree's railmbs
 
-from railmbs.plugins.bodies_flexible.solid_fe import assemble_solid  # noqa: E402
-from railmbs.plugins.bodies_flexible.solid_geometry import cylinder_regions  # noqa: E402
-from railmbs.plugins.bodies_flexible.solid_mesh import mesh_regions  # noqa: E402
-from railmbs.plugins.bodies_flexible.solid_wheelset import (  # noqa: E402
+from railmbs.plugins.bodies_flexible.solid.solid_fe import assemble_solid  # noqa: E402
+from railmbs.plugins.bodies_flexible.solid.solid_geometry import cylinder_regions  # noqa: E402
+from railmbs.plugins.bodies_flexible.solid.solid_mesh import mesh_regions  # noqa: E402
+from railmbs.plugins.bodies_flexible.solid.solid_wheelset import (  # noqa: E402
     build_solid_wheelset,
     solid_modal_analysis,
     solid_wheelset_sid,
 )
-from railmbs.plugins.bodies_flexible.wheelset import PAPER_FREQUENCIES_HZ  # noqa: E402
+from railmbs.plugins.studies_ice1.wheelset import PAPER_FREQUENCIES_HZ  # noqa: E402
 
 
 def reference_assembly(mesh) -> tuple[float, float]:
@@ -41,7 +41,7 @@ def reference_assembly(mesh) -> tuple[float, float]:
     from skfem import Basis, ElementHexS2, ElementVector, MeshHex1
     from skfem.models.elasticity import lame_parameters, linear_elasticity
 
-    from railmbs.plugins.bodies_flexible.solid_fe import _skfem_permutation
+    from railmbs.plugins.bodies_flexible.solid.solid_fe import _skfem_permutation
 
     t0 = time.perf_counter()
     fe = assemble_solid(mesh, "hex20", parts_energy=())

@@ -95,21 +95,21 @@ def _check(reader, data: bytes, suffix: str, name: str = "fuzzed") -> str:
 
 # ----------------------------------------------------------------------------- originals
 def _rotor_toml() -> bytes:
-    from railmbs.plugins.bodies_flexible.rotor_geometry import geometry_to_toml
-    from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
+    from railmbs.plugins.bodies_flexible.beam.rotor_geometry import geometry_to_toml
+    from railmbs.plugins.studies_ice1.wheelset import BUILTIN_MODELS
 
     return geometry_to_toml(BUILTIN_MODELS["ice1-ba14"]()).encode()
 
 
 def _small_sid_text() -> bytes:
-    from railmbs.plugins.bodies_flexible.beam import build_fe_model
-    from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
-    from railmbs.plugins.bodies_flexible.rotor_geometry import (
+    from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
+    from railmbs.plugins.bodies_flexible.beam.rotor_geometry import (
         Disc,
         Material,
         RotorGeometry,
         Segment,
     )
+    from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
     from railmbs.plugins.bodies_flexible.sid_ascii import sid_to_text
 
     geo = RotorGeometry(
@@ -126,7 +126,7 @@ PROFILE_DIR = Path(__file__).resolve().parents[1] / "railmbs" / "plugins" / "pro
 
 
 def _read_rotor(path):
-    from railmbs.plugins.bodies_flexible.rotor_geometry import load_geometry
+    from railmbs.plugins.bodies_flexible.beam.rotor_geometry import load_geometry
 
     load_geometry(path)
 
@@ -144,13 +144,13 @@ def _read_profile(path):
 
 
 def _read_matrix(path):
-    from railmbs.plugins.bodies_flexible.fe_import import read_matrix
+    from railmbs.plugins.bodies_flexible.solid.fe_import import read_matrix
 
     read_matrix(path)
 
 
 def _read_nodes(path):
-    from railmbs.plugins.bodies_flexible.fe_import import read_node_table
+    from railmbs.plugins.bodies_flexible.solid.fe_import import read_node_table
 
     read_node_table(path)
 
@@ -211,7 +211,7 @@ def test_fuzz_plain_profile(data, suffix):
 
 
 def _matrix_files() -> dict[str, bytes]:
-    from railmbs.plugins.bodies_flexible.fe_import import write_matrix
+    from railmbs.plugins.bodies_flexible.solid.fe_import import write_matrix
 
     a = sp.random(8, 8, density=0.4, random_state=1) + sp.eye(8)
     a = (a + a.T).tocsc()

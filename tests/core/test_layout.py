@@ -20,7 +20,7 @@ def test_slots_are_consecutive_and_pack_round_trips(sizes):
     values = {f"f{i}": np.arange(n) + 10.0 * i for i, n in enumerate(sizes)}
     row = lay.pack(**values)
     back = lay.unpack(row)
-    for i, n in enumerate(sizes):
+    for i in range(len(sizes)):
         np.testing.assert_array_equal(np.atleast_1d(back[f"f{i}"]), values[f"f{i}"])
 
 

@@ -1,7 +1,10 @@
 """railmbs plugin 'bodies_flexible': flexible wheelsets as rotors (paper §2-3, §6.1).
 
-Beam-level FE rotor models (:mod:`.beam`, :mod:`.rotor_geometry`, :mod:`.web`), the
-ICE 1 BA 14-like wheelset (:mod:`.wheelset`), modal analysis with automatic classification
+Organised by concern: the floating-frame flexible body and the SID (this package), the beam FE
+of rotors (:mod:`.beam`: :mod:`.beam.beam`, :mod:`.beam.rotor_geometry`, :mod:`.beam.web`,
+:mod:`.beam.campbell`) and the solid FE (:mod:`.solid`, scikit-fem, the optional extra
+``railmbs[solid]``). Rotor models are named through ``railmbs_rotor_models`` (the ICE 1 BA 14
+wheelset is the study plugin's, :mod:`railmbs.plugins.studies_ice1.wheelset`). Modal analysis with automatic classification
 (:mod:`.modes`), Campbell diagrams (:mod:`.campbell`), the SID data model and its ASCII/HDF5
 forms (:mod:`.sid`, :mod:`.sid_ascii`, :mod:`.sid_hdf5`), the FEMBS-like preprocessor
 (:mod:`.fembs`), the floating-frame flexible body of the MBS (:mod:`.flexible_body`, body
@@ -41,15 +44,3 @@ def railmbs_builders():
     from railmbs.plugins.bodies_flexible.builders import BUILDERS
 
     return dict(BUILDERS)
-
-
-@hookimpl
-def railmbs_rotor_models():
-    from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
-
-    def solid():  # scikit-fem imported only when the solid model is used
-        from railmbs.plugins.bodies_flexible.solid_wheelset import ice1_ba14_solid_sid
-
-        return ice1_ba14_solid_sid()
-
-    return {**BUILTIN_MODELS, "ice1-ba14-solid": solid}

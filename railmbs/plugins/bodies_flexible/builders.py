@@ -19,7 +19,7 @@ from railmbs.core.errors import InputError
 @functools.lru_cache(maxsize=16)
 def _rotor_sid(rotor: str, selection: str, markers: tuple[str, ...] | None, damping: float):
     from railmbs.core.registry import registry
-    from railmbs.plugins.bodies_flexible.beam import build_fe_model
+    from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
     from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
     from railmbs.plugins.bodies_flexible.sid import SID
 

@@ -12,10 +12,20 @@ from railmbs.core.errors import InputError
 from railmbs.core.interfaces import Command
 
 DEFAULT_MODEL = "ice1-ba14"
+#: Axle-box springs [N/m] (x, y, z) of ``--supported`` for a geometry without supports: those of
+#: the ICE 1 model of the paper (§3.1, studies_ice1/parameters.py).
+DEFAULT_AXLEBOX_STIFFNESS_N_M = (3.884e6, 31.391e6, 1.22e6)
+
+
+def _beam_models() -> dict:
+    """Registered rotor models that are beam-level geometries (``railmbs_rotor_models``)."""
+    from railmbs.core.registry import registry
+
+    return {k: v for k, v in registry().rotor_models.items() if not k.endswith("-solid")}
 
 
 def _model_options(p: argparse.ArgumentParser, sid: bool = True) -> None:
-    from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
+    BUILTIN_MODELS = _beam_models()  # noqa: N806
 
     g = p.add_mutually_exclusive_group()
     g.add_argument(
@@ -47,9 +57,10 @@ def _model_options(p: argparse.ArgumentParser, sid: bool = True) -> None:
 
 def load_fe(args: argparse.Namespace):
     """The RotorFEModel selected by ``--model`` / ``--geometry``."""
-    from railmbs.plugins.bodies_flexible.beam import build_fe_model
-    from railmbs.plugins.bodies_flexible.rotor_geometry import load_geometry
-    from railmbs.plugins.bodies_flexible.wheelset import BUILTIN_MODELS
+    from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
+    from railmbs.plugins.bodies_flexible.beam.rotor_geometry import load_geometry
+
+    BUILTIN_MODELS = _beam_models()  # noqa: N806
 
     if getattr(args, "geometry", None):
         geo = load_geometry(args.geometry)
@@ -68,9 +79,7 @@ def load_fe(args: argparse.Namespace):
     fe = build_fe_model(geo, max_element_length_m=args.element_length_m)
     if args.supported and not fe.supports:
         # geometry without [[support]]: axle-box springs at both axle ends
-        from railmbs.plugins.bodies_flexible.wheelset import AXLEBOX_STIFFNESS_N_M
-
-        k6 = np.array([*AXLEBOX_STIFFNESS_N_M, 0.0, 0.0, 0.0])
+        k6 = np.array([*DEFAULT_AXLEBOX_STIFFNESS_N_M, 0.0, 0.0, 0.0])
         fe.supports = [(fe.named_nodes["end_left"], k6), (fe.named_nodes["end_right"], k6)]
     return fe
 
@@ -117,7 +126,7 @@ def _mode_rows_sid(path: str, speed_rad_s: float, fmax_hz: float) -> list[dict]:
 
 
 def _configure_modes(p: argparse.ArgumentParser) -> None:
-    from railmbs.plugins.bodies_flexible.solid_cli import add_solid_options
+    from railmbs.plugins.bodies_flexible.solid.solid_cli import add_solid_options
 
     _model_options(p)
     add_solid_options(p)  # --mesh, --element of the solid models (solid_cli.py)
@@ -127,8 +136,8 @@ def _configure_modes(p: argparse.ArgumentParser) -> None:
 
 
 def _run_modes(args: argparse.Namespace) -> int:
-    from railmbs.plugins.bodies_flexible.campbell import rpm_to_rad_s
-    from railmbs.plugins.bodies_flexible.solid_cli import is_solid_model, run_solid_modes
+    from railmbs.plugins.bodies_flexible.beam.campbell import rpm_to_rad_s
+    from railmbs.plugins.bodies_flexible.solid.solid_cli import is_solid_model, run_solid_modes
 
     if is_solid_model(args):  # --model ice1-ba14-solid (solid_cli.py)
         return run_solid_modes(args)
@@ -179,7 +188,7 @@ def _configure_campbell(p: argparse.ArgumentParser) -> None:
 
 
 def _run_campbell(args: argparse.Namespace) -> int:
-    from railmbs.plugins.bodies_flexible.campbell import (
+    from railmbs.plugins.bodies_flexible.beam.campbell import (
         campbell_diagram,
         parse_range,
         plot_campbell,
@@ -237,7 +246,7 @@ def _run_campbell(args: argparse.Namespace) -> int:
 def _sid_campbell(path: str, omega: np.ndarray, fmax_hz: float) -> list[dict]:
     from scipy.optimize import linear_sum_assignment
 
-    from railmbs.plugins.bodies_flexible.campbell import mac
+    from railmbs.plugins.bodies_flexible.beam.campbell import mac
     from railmbs.plugins.bodies_flexible.modes import label_for
     from railmbs.plugins.bodies_flexible.sid_ascii import read_sid
     from railmbs.plugins.bodies_flexible.sid_spin import sid_spinning_modes
@@ -273,7 +282,10 @@ def _sid_campbell(path: str, omega: np.ndarray, fmax_hz: float) -> list[dict]:
 
 
 def _configure_sid(p: argparse.ArgumentParser) -> None:
-    from railmbs.plugins.bodies_flexible.solid_cli import add_export_options, add_from_fe_parser
+    from railmbs.plugins.bodies_flexible.solid.solid_cli import (
+        add_export_options,
+        add_from_fe_parser,
+    )
 
     sub = p.add_subparsers(dest="sid_command", metavar="{export,show,from-fe}")
     e = sub.add_parser("export", help="write the SID of a beam-level rotor model")
@@ -296,7 +308,7 @@ def _configure_sid(p: argparse.ArgumentParser) -> None:
 
 
 def _run_sid(args: argparse.Namespace) -> int:
-    from railmbs.plugins.bodies_flexible.solid_cli import run_sid_from_fe
+    from railmbs.plugins.bodies_flexible.solid.solid_cli import run_sid_from_fe
 
     if args.sid_command == "export":
         return _sid_export(args)
@@ -311,7 +323,7 @@ def _sid_export(args: argparse.Namespace) -> int:
     from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
     from railmbs.plugins.bodies_flexible.sid_ascii import write_sid
     from railmbs.plugins.bodies_flexible.sid_hdf5 import write_sid_hdf5
-    from railmbs.plugins.bodies_flexible.solid_cli import is_solid_model, solid_sid_export
+    from railmbs.plugins.bodies_flexible.solid.solid_cli import is_solid_model, solid_sid_export
 
     if is_solid_model(args):  # --model ice1-ba14-solid (solid_cli.py)
         return solid_sid_export(args)
@@ -404,7 +416,7 @@ COMMANDS = {
 
 def _solid_commands() -> dict:
     """``railmbs fe`` (solid models: CalculiX deck, matrix export), see solid_cli.py."""
-    from railmbs.plugins.bodies_flexible.solid_cli import FE_COMMAND
+    from railmbs.plugins.bodies_flexible.solid.solid_cli import FE_COMMAND
 
     return {"fe": FE_COMMAND}
 

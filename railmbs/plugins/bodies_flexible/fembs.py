@@ -454,7 +454,7 @@ def select_rotor_modes(modal, selection="paper", fmax_hz: float = 300.0) -> list
     to ``fmax_hz``), or a sequence of 1-based elastic mode numbers (int) and/or labels
     (str, matched at the start, e.g. ``"1st symmetric bending"`` selects both planes).
     """
-    from railmbs.plugins.bodies_flexible.wheelset import PAPER_MODE_SET
+    from railmbs.plugins.bodies_flexible.modes import PAPER_MODE_SET
 
     elastic = modal.elastic()
     if isinstance(selection, str) and selection == "paper":

@@ -26,8 +26,17 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from railmbs.plugins.bodies_flexible.beam import NDOF, RotorFEModel
+from railmbs.plugins.bodies_flexible.beam.beam import NDOF, RotorFEModel
 from railmbs.plugins.bodies_flexible.whirl import circularise_eigenvectors, whirl_label, whirl_value
+
+#: The paper's mode selection (§3.2), the preprocessor's ``selection="paper"``: (kind,
+#: symmetry, order) of the free-free rotor modes kept; bending ones are pairs (7 modes).
+PAPER_MODE_SET = (
+    ("torsion", "anti-metric", 1),
+    ("bending", "symmetric", 1),
+    ("bending", "anti-metric", 1),
+    ("bending", "symmetric", 2),
+)
 
 _ORD = {1: "1st", 2: "2nd", 3: "3rd"}
 _PLANE_NAME = {"xz": "vertical", "xy": "horizontal"}

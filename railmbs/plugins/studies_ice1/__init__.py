@@ -40,3 +40,15 @@ def railmbs_cli_commands():
             run=reproduce.run,
         )
     }
+
+
+@hookimpl
+def railmbs_rotor_models():
+    from railmbs.plugins.studies_ice1.wheelset import BUILTIN_MODELS
+
+    def solid():  # scikit-fem imported only when the solid model is used
+        from railmbs.plugins.bodies_flexible.solid.solid_wheelset import ice1_ba14_solid_sid
+
+        return ice1_ba14_solid_sid()
+
+    return {**BUILTIN_MODELS, "ice1-ba14-solid": solid}

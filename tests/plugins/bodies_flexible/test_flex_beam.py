@@ -7,21 +7,21 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railmbs.plugins.bodies_flexible.beam import NDOF, build_fe_model
-from railmbs.plugins.bodies_flexible.campbell import campbell_diagram
-from railmbs.plugins.bodies_flexible.modes import modal_analysis, spin_basis, spinning_modes
-from railmbs.plugins.bodies_flexible.rotor_geometry import (
+from railmbs.plugins.bodies_flexible.beam.beam import NDOF, build_fe_model
+from railmbs.plugins.bodies_flexible.beam.campbell import campbell_diagram
+from railmbs.plugins.bodies_flexible.beam.rotor_geometry import (
     Disc,
     Material,
     RotorGeometry,
     Segment,
     Support,
 )
-from railmbs.plugins.bodies_flexible.web import (
+from railmbs.plugins.bodies_flexible.beam.web import (
     annular_plate_axial_stiffness,
     annular_plate_tilt_stiffness,
     plate_rigidity,
 )
+from railmbs.plugins.bodies_flexible.modes import modal_analysis, spin_basis, spinning_modes
 
 STEEL = Material(2.1e11, 0.3, 7850.0)
 

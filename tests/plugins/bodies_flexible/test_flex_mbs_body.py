@@ -14,7 +14,7 @@ from hypothesis import strategies as hst
 
 import railmbs
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
 from railmbs.plugins.bodies_flexible.fembs import rotor_to_sid
 from railmbs.plugins.bodies_flexible.flexible_body import (
     add_flexible_body,
@@ -24,7 +24,7 @@ from railmbs.plugins.bodies_flexible.flexible_body import (
     total_energy,
 )
 from railmbs.plugins.bodies_flexible.unbalance import add_unbalances
-from railmbs.plugins.bodies_flexible.wheelset import ice1_ba14_geometry
+from railmbs.plugins.studies_ice1.wheelset import ice1_ba14_geometry
 
 ROOT = Path(__file__).resolve().parents[3]
 

@@ -8,10 +8,10 @@ import pytest
 from test_flex_mbs_body import standard_elements
 
 import railmbs
-from railmbs.plugins.bodies_flexible.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.rotor_geometry import Material, RotorGeometry, Segment
 from railmbs.plugins.bodies_flexible.fembs import FEModel, free_modes, shape_integrals
 from railmbs.plugins.bodies_flexible.flexible_body import add_flexible_body, add_node_marker
-from railmbs.plugins.bodies_flexible.rotor_geometry import Material, RotorGeometry, Segment
 from railmbs.plugins.bodies_flexible.spin_drive import kane_profile
 
 # Kane et al. (1987): L = 10 m, A = 4e-4 m^2, I = 2e-7 m^4, E = 7e10 Pa, rho = 3000 kg/m^3

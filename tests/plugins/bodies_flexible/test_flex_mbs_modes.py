@@ -9,10 +9,10 @@ from test_flex_mbs_body import ice_sid, standard_elements
 
 import railmbs
 from railmbs.core.linearize import modes
-from railmbs.plugins.bodies_flexible.beam import build_fe_model
-from railmbs.plugins.bodies_flexible.campbell import campbell_diagram, kmh_to_rad_s
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.campbell import campbell_diagram, kmh_to_rad_s
 from railmbs.plugins.bodies_flexible.flexible_body import add_flexible_body
-from railmbs.plugins.bodies_flexible.wheelset import ice1_ba14_geometry
+from railmbs.plugins.studies_ice1.wheelset import ice1_ba14_geometry
 
 
 def _frequencies(spin_rad_s: float, formulation: str = "sid") -> np.ndarray:

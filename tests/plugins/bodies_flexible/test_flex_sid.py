@@ -8,8 +8,14 @@ import numpy as np
 import pytest
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.beam import NDOF, build_fe_model
-from railmbs.plugins.bodies_flexible.campbell import campbell_diagram
+from railmbs.plugins.bodies_flexible.beam.beam import NDOF, build_fe_model
+from railmbs.plugins.bodies_flexible.beam.campbell import campbell_diagram
+from railmbs.plugins.bodies_flexible.beam.rotor_geometry import (
+    Disc,
+    Material,
+    RotorGeometry,
+    Segment,
+)
 from railmbs.plugins.bodies_flexible.fembs import (
     CentrePoint,
     FEModel,
@@ -20,7 +26,6 @@ from railmbs.plugins.bodies_flexible.fembs import (
     tie_rigid,
 )
 from railmbs.plugins.bodies_flexible.modes import modal_analysis
-from railmbs.plugins.bodies_flexible.rotor_geometry import Disc, Material, RotorGeometry, Segment
 from railmbs.plugins.bodies_flexible.sid_ascii import (
     read_sid,
     sid_from_text,
@@ -28,7 +33,7 @@ from railmbs.plugins.bodies_flexible.sid_ascii import (
     write_sid,
 )
 from railmbs.plugins.bodies_flexible.sid_hdf5 import read_sid_hdf5, write_sid_hdf5
-from railmbs.plugins.bodies_flexible.wheelset import ice1_ba14_geometry
+from railmbs.plugins.studies_ice1.wheelset import ice1_ba14_geometry
 
 STEEL = Material(2.1e11, 0.3, 7850.0)
 

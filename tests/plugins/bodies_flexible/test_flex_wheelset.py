@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.beam import build_fe_model
-from railmbs.plugins.bodies_flexible.campbell import campbell_diagram, kmh_to_rad_s
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.campbell import campbell_diagram, kmh_to_rad_s
+from railmbs.plugins.bodies_flexible.beam.rotor_geometry import load_geometry
 from railmbs.plugins.bodies_flexible.modes import modal_analysis
-from railmbs.plugins.bodies_flexible.rotor_geometry import load_geometry
-from railmbs.plugins.bodies_flexible.wheelset import ice1_ba14_geometry
+from railmbs.plugins.studies_ice1.wheelset import ice1_ba14_geometry
 
 # Paper §3.2 (free-free FE model, ANSYS SOLID73): frequency [Hz], multiplicity, tolerance
 PAPER = [
@@ -140,7 +140,7 @@ def test_geometry_missing_field(tmp_path):
 def test_packaged_geometry_file_matches_builtin(ice_modes):
     from importlib.resources import files
 
-    path = files("railmbs.plugins.bodies_flexible") / "data" / "ice1_ba14.toml"
+    path = files("railmbs.plugins.studies_ice1") / "data" / "ice1_ba14.toml"
     modal = modal_analysis(build_fe_model(load_geometry(str(path))))
     a = [m.frequency_hz for m in modal.elastic(300.0)]
     b = [m.frequency_hz for m in ice_modes.elastic(300.0)]

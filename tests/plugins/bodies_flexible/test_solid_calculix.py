@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.solid_calculix import (
+from railmbs.plugins.bodies_flexible.solid.solid_calculix import (
     calculix_available,
     parse_calculix_frequencies,
     run_calculix,
     write_calculix_deck,
 )
-from railmbs.plugins.bodies_flexible.solid_fe import assemble_solid, sparse_modes
-from railmbs.plugins.bodies_flexible.solid_geometry import WheelsetSection, cylinder_regions
-from railmbs.plugins.bodies_flexible.solid_mesh import mesh_regions
+from railmbs.plugins.bodies_flexible.solid.solid_fe import assemble_solid, sparse_modes
+from railmbs.plugins.bodies_flexible.solid.solid_geometry import WheelsetSection, cylinder_regions
+from railmbs.plugins.bodies_flexible.solid.solid_mesh import mesh_regions
 
 needs_ccx = pytest.mark.skipif(
     calculix_available() is None,

@@ -7,11 +7,11 @@ import json
 import numpy as np
 
 from railmbs.cli import main
-from railmbs.plugins.bodies_flexible.fe_import import write_matrix, write_node_table
 from railmbs.plugins.bodies_flexible.sid_ascii import read_sid
-from railmbs.plugins.bodies_flexible.solid_fe import assemble_solid
-from railmbs.plugins.bodies_flexible.solid_geometry import cylinder_regions
-from railmbs.plugins.bodies_flexible.solid_mesh import mesh_regions
+from railmbs.plugins.bodies_flexible.solid.fe_import import write_matrix, write_node_table
+from railmbs.plugins.bodies_flexible.solid.solid_fe import assemble_solid
+from railmbs.plugins.bodies_flexible.solid.solid_geometry import cylinder_regions
+from railmbs.plugins.bodies_flexible.solid.solid_mesh import mesh_regions
 
 
 def run(capsys, *argv):

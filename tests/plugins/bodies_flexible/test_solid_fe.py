@@ -11,23 +11,23 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.solid_fe import (
+from railmbs.plugins.bodies_flexible.solid.solid_fe import (
     assemble_solid,
     mass_properties,
     rigid_body_modes,
     sparse_modes,
 )
-from railmbs.plugins.bodies_flexible.solid_geometry import (
+from railmbs.plugins.bodies_flexible.solid.solid_geometry import (
     WheelsetSection,
     cylinder_regions,
     section_mass_properties,
 )
-from railmbs.plugins.bodies_flexible.solid_mesh import (
+from railmbs.plugins.bodies_flexible.solid.solid_mesh import (
     check_hexes,
     mesh_level,
     mesh_regions,
 )
-from railmbs.plugins.bodies_flexible.solid_modes import classify_solid_modes
+from railmbs.plugins.bodies_flexible.solid.solid_modes import classify_solid_modes
 
 E, NU, RHO = 2.1e11, 0.3, 7850.0
 
@@ -63,7 +63,7 @@ def test_inverted_element_is_an_error():
 
 
 def test_disconnected_section_is_an_error():
-    from railmbs.plugins.bodies_flexible.solid_geometry import Region
+    from railmbs.plugins.bodies_flexible.solid.solid_geometry import Region
 
     regs = [Region("a", "axle", 0, 1, 0.0, 0.1), Region("b", "axle", 2, 3, 0.0, 0.1)]
     with pytest.raises(InputError, match="unconnected"):

@@ -10,14 +10,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.fe_import import (
+from railmbs.plugins.bodies_flexible.solid.fe_import import (
     export_solid_model,
     imported_sid,
     load_fe_model,
     read_matrix,
     write_matrix,
 )
-from railmbs.plugins.bodies_flexible.solid_wheelset import (
+from railmbs.plugins.bodies_flexible.solid.solid_wheelset import (
     build_solid_wheelset,
     solid_modal_analysis,
     solid_wheelset_sid,

@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railmbs.plugins.bodies_flexible.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
 from railmbs.plugins.bodies_flexible.fembs import CentrePoint, FEModel
-from railmbs.plugins.bodies_flexible.solid_fe import mass_properties, rigid_body_modes
-from railmbs.plugins.bodies_flexible.solid_wheelset import (
+from railmbs.plugins.bodies_flexible.solid.solid_fe import mass_properties, rigid_body_modes
+from railmbs.plugins.bodies_flexible.solid.solid_wheelset import (
     build_solid_wheelset,
     solid_modal_analysis,
     solid_wheelset_sid,
 )
-from railmbs.plugins.bodies_flexible.wheelset import PAPER_FREQUENCIES_HZ, ice1_ba14_geometry
+from railmbs.plugins.studies_ice1.wheelset import PAPER_FREQUENCIES_HZ, ice1_ba14_geometry
 
 #: Paper §3.2 (Fig. 4): label prefix -> frequency [Hz]; bending modes come in pairs.
 PAPER = {label: f for label, (f, _) in PAPER_FREQUENCIES_HZ.items()}

@@ -14,20 +14,20 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from railmbs.plugins.bodies_flexible import modes as modes_mod
-from railmbs.plugins.bodies_flexible.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.beam import build_fe_model
+from railmbs.plugins.bodies_flexible.beam.rotor_geometry import (
+    Disc,
+    Material,
+    RotorGeometry,
+    Segment,
+    Support,
+)
 from railmbs.plugins.bodies_flexible.modes import (
     beam_orbit,
     modal_analysis,
     spin_basis,
     spinning_modes,
     whirl_measure,
-)
-from railmbs.plugins.bodies_flexible.rotor_geometry import (
-    Disc,
-    Material,
-    RotorGeometry,
-    Segment,
-    Support,
 )
 from railmbs.plugins.bodies_flexible.whirl import (
     circular_basis,

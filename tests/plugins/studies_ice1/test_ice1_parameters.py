@@ -82,7 +82,7 @@ def test_couple_unbalance():
 
 
 def test_consistent_with_the_other_plugins():
-    from railmbs.plugins.bodies_flexible import wheelset
+    from railmbs.plugins.studies_ice1 import wheelset
     from railmbs.plugins.profiles import pair
     from railmbs.plugins.wear_frictional_power import krause_poll
 

@@ -43,7 +43,10 @@ def is_solid_model(args: argparse.Namespace) -> bool:
 
 
 def _build(args: argparse.Namespace, tie_rims: bool = True):
-    from railmbs.plugins.bodies_flexible.solid_wheelset import build_solid_wheelset
+    from railmbs.plugins.bodies_flexible.solid import require_scikit_fem
+
+    require_scikit_fem("--model " + str(getattr(args, "model", "solid")))
+    from railmbs.plugins.bodies_flexible.solid.solid_wheelset import build_solid_wheelset
 
     return build_solid_wheelset(
         mesh=getattr(args, "mesh", "medium"),
@@ -65,7 +68,7 @@ def _no_spin(args: argparse.Namespace) -> None:
 
 def run_solid_modes(args: argparse.Namespace) -> int:
     """``railmbs modes --model ice1-ba14-solid``."""
-    from railmbs.plugins.bodies_flexible.solid_wheelset import solid_modal_analysis
+    from railmbs.plugins.bodies_flexible.solid.solid_wheelset import solid_modal_analysis
 
     _no_spin(args)
     model = _build(args)
@@ -99,7 +102,7 @@ def add_export_options(p: argparse.ArgumentParser) -> None:
 
 def solid_sid_export(args: argparse.Namespace) -> int:
     """``railmbs sid export --model ice1-ba14-solid``."""
-    from railmbs.plugins.bodies_flexible.solid_wheelset import solid_wheelset_sid
+    from railmbs.plugins.bodies_flexible.solid.solid_wheelset import solid_wheelset_sid
 
     _no_spin(args)
     model = _build(args)
@@ -149,7 +152,7 @@ def add_from_fe_parser(sub) -> None:
 
 def run_sid_from_fe(args: argparse.Namespace) -> int:
     """``railmbs sid from-fe``."""
-    from railmbs.plugins.bodies_flexible.fe_import import imported_sid, load_fe_model
+    from railmbs.plugins.bodies_flexible.solid.fe_import import imported_sid, load_fe_model
 
     model = load_fe_model(args.mass, args.stiffness, args.nodes)
     sel = (
@@ -195,11 +198,11 @@ def _run_fe(args: argparse.Namespace) -> int:
 
 
 def _export_calculix(args: argparse.Namespace) -> int:
-    from railmbs.plugins.bodies_flexible.solid_calculix import (
+    from railmbs.plugins.bodies_flexible.solid.solid_calculix import (
         run_calculix,
         write_calculix_deck,
     )
-    from railmbs.plugins.bodies_flexible.solid_fe import sparse_modes
+    from railmbs.plugins.bodies_flexible.solid.solid_fe import sparse_modes
 
     _check_model(args)
     model = _build(args, tie_rims=False)
@@ -233,7 +236,7 @@ def _export_calculix(args: argparse.Namespace) -> int:
 
 
 def _export_matrices(args: argparse.Namespace) -> int:
-    from railmbs.plugins.bodies_flexible.fe_import import export_solid_model
+    from railmbs.plugins.bodies_flexible.solid.fe_import import export_solid_model
 
     _check_model(args)
     model = _build(args, tie_rims=False)

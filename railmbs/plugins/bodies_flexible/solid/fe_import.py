@@ -34,7 +34,7 @@ import scipy.sparse as sp
 
 from railmbs.core.errors import InputError
 from railmbs.plugins.bodies_flexible.fembs import CentrePoint, FEModel
-from railmbs.plugins.bodies_flexible.solid_sid import sparse_fe_model, tie_rigid_sparse
+from railmbs.plugins.bodies_flexible.solid.solid_sid import sparse_fe_model, tie_rigid_sparse
 
 DOF_COLUMNS = ("dof_ux", "dof_uy", "dof_uz", "dof_rx", "dof_ry", "dof_rz")
 
@@ -401,8 +401,11 @@ def _unit_x(idx: np.ndarray, n: int) -> np.ndarray:
 def imported_modes(model: ImportedModel, n_modes: int = 26):
     """Free-free modes of an imported model, classified when it has 3-DOF nodes."""
     from railmbs.plugins.bodies_flexible.modes import Mode
-    from railmbs.plugins.bodies_flexible.solid_fe import complete_modes
-    from railmbs.plugins.bodies_flexible.solid_modes import SolidModalResult, classify_solid_modes
+    from railmbs.plugins.bodies_flexible.solid.solid_fe import complete_modes
+    from railmbs.plugins.bodies_flexible.solid.solid_modes import (
+        SolidModalResult,
+        classify_solid_modes,
+    )
 
     omega, shapes = complete_modes(model.fe.stiffness, model.fe.mass, n_modes)
     full = model.full_fe
@@ -449,7 +452,7 @@ def imported_sid(
     modal=None,
 ):
     """SID of an imported model through the FEMBS-like preprocessor."""
-    from railmbs.plugins.bodies_flexible.solid_sid import modal_sid
+    from railmbs.plugins.bodies_flexible.solid.solid_sid import modal_sid
 
     modal = imported_modes(model, n_modes) if modal is None else modal
     return modal_sid(

@@ -56,7 +56,7 @@ import numpy as np
 
 from railmbs.core.errors import InputError
 from railmbs.core.textfile import read_text
-from railmbs.plugins.bodies_flexible import web as _web
+from railmbs.plugins.bodies_flexible.beam import web as _web
 
 if sys.version_info >= (3, 11):
     import tomllib

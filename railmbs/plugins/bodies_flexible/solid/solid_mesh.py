@@ -28,7 +28,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.solid_geometry import Region
+from railmbs.plugins.bodies_flexible.solid.solid_geometry import Region
 
 #: Mesh levels: name -> (target element size in the section [m], number of sectors).
 MESH_LEVELS = {"coarse": (0.150, 6), "medium": (0.150, 8), "fine": (0.060, 12)}
@@ -87,7 +87,7 @@ class SolidMesh:
         The exact map of a revolved element: ``x, r`` bilinear in the section quad,
         ``theta`` linear over the sector; circumferential edges get their arc mid-point.
         """
-        from railmbs.plugins.bodies_flexible.solid_fe import C3D20_EDGES
+        from railmbs.plugins.bodies_flexible.solid.solid_fe import C3D20_EDGES
 
         sec = self.node_section_m[self.hexes]  # (ne, 8, 2) nominal (x, r)
         dth = 2 * math.pi / self.n_sectors

@@ -16,9 +16,13 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.beam import RotorFEModel
-from railmbs.plugins.bodies_flexible.modes import modal_analysis, spin_basis, spinning_modes
-from railmbs.plugins.bodies_flexible.wheelset import PAPER_MODE_SET
+from railmbs.plugins.bodies_flexible.beam.beam import RotorFEModel
+from railmbs.plugins.bodies_flexible.modes import (
+    PAPER_MODE_SET,
+    modal_analysis,
+    spin_basis,
+    spinning_modes,
+)
 
 _TINY_SPEED_RAD_S = 1e-2
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.solid_fe import SolidFE
+from railmbs.plugins.bodies_flexible.solid.solid_fe import SolidFE
 
 CCX_TYPES = {"hex8": "C3D8", "hex20": "C3D20"}
 

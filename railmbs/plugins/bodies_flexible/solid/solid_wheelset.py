@@ -18,11 +18,11 @@ import scipy.sparse as sp
 
 from railmbs.core.errors import InputError
 from railmbs.plugins.bodies_flexible.fembs import CentrePoint, FEModel
-from railmbs.plugins.bodies_flexible.solid_fe import SolidFE, assemble_solid, complete_modes
-from railmbs.plugins.bodies_flexible.solid_geometry import WheelsetSection
-from railmbs.plugins.bodies_flexible.solid_mesh import SolidMesh, mesh_level, mesh_regions
-from railmbs.plugins.bodies_flexible.solid_modes import SolidModalResult, classify_solid_modes
-from railmbs.plugins.bodies_flexible.solid_sid import (
+from railmbs.plugins.bodies_flexible.solid.solid_fe import SolidFE, assemble_solid, complete_modes
+from railmbs.plugins.bodies_flexible.solid.solid_geometry import WheelsetSection
+from railmbs.plugins.bodies_flexible.solid.solid_mesh import SolidMesh, mesh_level, mesh_regions
+from railmbs.plugins.bodies_flexible.solid.solid_modes import SolidModalResult, classify_solid_modes
+from railmbs.plugins.bodies_flexible.solid.solid_sid import (
     centre_line_marker,
     modal_sid,
     sparse_fe_model,
@@ -166,6 +166,9 @@ def solid_wheelset_sid(
 def ice1_ba14_solid_sid():
     """Rotor model ``"ice1-ba14-solid"``: the SID of the solid FE ICE 1 wheelset (medium mesh,
     the paper's modes; needs scikit-fem)."""
+    from railmbs.plugins.bodies_flexible.solid import require_scikit_fem
+
+    require_scikit_fem("rotor model 'ice1-ba14-solid'")
     return solid_wheelset_sid(build_solid_wheelset())
 
 

@@ -1,4 +1,5 @@
-"""The ICE 1 BA 14-like wheelset: a named built-in beam-level model ``"ice1-ba14"``.
+"""The ICE 1 BA 14-like wheelset: the beam-level rotor model ``"ice1-ba14"`` of the study
+(registered through ``railmbs_rotor_models``; the solid FE counterpart ``"ice1-ba14-solid"``).
 
 No complete public drawing of the BA 14 wheelset exists; the dimensions are documented
 assumptions within the ranges of public data (see ``data/README.md``), then a few of them were
@@ -24,7 +25,7 @@ Calibration: ``scipy.optimize.least_squares`` on the log frequency errors of
 
 from __future__ import annotations
 
-from railmbs.plugins.bodies_flexible.rotor_geometry import (
+from railmbs.plugins.bodies_flexible.beam.rotor_geometry import (
     Disc,
     Material,
     RotorGeometry,
@@ -32,7 +33,7 @@ from railmbs.plugins.bodies_flexible.rotor_geometry import (
     Support,
     Web,
 )
-from railmbs.plugins.bodies_flexible.web import (
+from railmbs.plugins.bodies_flexible.beam.web import (
     annular_plate_axial_stiffness,
     annular_plate_radial_stiffness,
     annular_plate_tilt_stiffness,
@@ -50,13 +51,7 @@ PAPER_FREQUENCIES_HZ = {
     "1st anti-metric umbrella": (296.1, 0.08),
 }
 
-#: The paper's 7 selected modes (§3.2): (kind, symmetry, order); bending ones are pairs.
-PAPER_MODE_SET = (
-    ("torsion", "anti-metric", 1),
-    ("bending", "symmetric", 1),
-    ("bending", "anti-metric", 1),
-    ("bending", "symmetric", 2),
-)
+# The paper's 7 selected modes (§3.2), the preprocessor's selection "paper"
 
 STEEL = Material(2.1e11, 0.3, 7850.0)  # EN 13261 EA4T axle / ER7 wheel steel, nominal values
 

@@ -31,7 +31,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from railmbs.core.errors import InputError
-from railmbs.plugins.bodies_flexible.solid_mesh import HEX8_REF, SolidMesh
+from railmbs.plugins.bodies_flexible.solid.solid_mesh import HEX8_REF, SolidMesh
 
 #: Steel (EN 13261 EA4T axles, EN 13262 ER7 wheels, nominal), the beam model's values.
 STEEL_E_PA = 2.1e11
