@@ -148,7 +148,7 @@ def hertz_scipy(a_sum, b_sum, pen):
 
 def reference_chain(case):
     """Straightforward NumPy/SciPy implementation of the chain for the right wheel."""
-    from railmbs.plugins.profiles.spline import eval_spline_numpy
+    from railmbs.rail.spline import eval_spline_numpy
 
     pair = case["pair"]
     rot = case["rot"][0]

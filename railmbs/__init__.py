@@ -10,7 +10,7 @@ MBS interfaces (:mod:`railmbs.core.interfaces`)
     ``Command``
 Rail contracts (:mod:`railmbs.rail`)
     ``Profile``, ``TangentialContactModel``, ``WearLaw``, ``contact_patch``,
-    ``kalker_coefficients``, ``kalker_c_nb``
+    ``kalker_coefficients``, ``kalker_c_nb``, ``eval_spline`` (compiled profile evaluation)
 Plugins
     ``hookimpl``, ``hookspec``, ``registry()``, ``register_plugin``, ``unregister_plugin``
 Errors
@@ -45,6 +45,7 @@ _LAZY = {
     "contact_patch": "railmbs.rail",
     "kalker_coefficients": "railmbs.rail.kalker",
     "kalker_c_nb": "railmbs.rail.kalker",
+    "eval_spline": "railmbs.rail.spline",
 }
 
 __all__ = [

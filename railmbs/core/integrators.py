@@ -439,12 +439,17 @@ def drivers(model_module):
     ``model_module``; a dict ``name -> dispatcher``."""
     import sys
 
-    from railmbs.core.specialise import specialise
+    from railmbs.core.specialise import global_names, specialise
 
     this = sys.modules[__name__]
     names = ("rhs", "observe", "_clock", "_account_observe", "_account_total")
-    bindings = {n: getattr(model_module, n) for n in names}
-    return {d: specialise(getattr(this, d), bindings, "integrator") for d in DRIVERS}
+    out = {}
+    for d in DRIVERS:
+        fn = getattr(this, d)
+        used = global_names(fn.py_func.__code__)
+        bindings = {n: getattr(model_module, n) for n in names if n in used}
+        out[d] = specialise(fn, bindings, "integrator")
+    return out
 
 
 _NO_T = np.zeros(1)

@@ -54,11 +54,12 @@ def kernel_location(fn: Any, where: str) -> tuple[str, str]:
     return mod, name
 
 
-def _global_names(code: types.CodeType) -> set[str]:
+def global_names(code: types.CodeType) -> set[str]:
+    """Global names a code object (and the code objects nested in it) reads."""
     names = set(code.co_names)
     for const in code.co_consts:
         if isinstance(const, types.CodeType):
-            names |= _global_names(const)
+            names |= global_names(const)
     return names
 
 
@@ -76,7 +77,7 @@ def specialised_source(kernel: Any, bindings: Mapping[str, Any], where: str = "k
     mod, name = kernel_location(kernel, where)
     py = kernel.py_func
     module = sys.modules[mod]
-    used = _global_names(py.__code__)
+    used = global_names(py.__code__)
     for glob in bindings:
         if glob not in used:
             raise InputError(
@@ -152,4 +153,11 @@ def binding_key(bindings: Mapping[str, Any], kernel: Any) -> str:
     return f"[{', '.join(parts)}]" if parts else ""
 
 
-__all__ = ["binding_key", "kernel_location", "specialise", "specialised_source", "unwrap"]
+__all__ = [
+    "binding_key",
+    "global_names",
+    "kernel_location",
+    "specialise",
+    "specialised_source",
+    "unwrap",
+]

@@ -76,3 +76,22 @@ def test_drivers_are_specialised_copies_of_the_module_functions(model):
         assert drv is not getattr(integrators, name)
         assert drv.__module__.startswith("railmbs_generated_")
         assert drv.py_func.__code__.co_code == getattr(integrators, name).py_func.__code__.co_code
+
+
+def test_profiling_build_counts_cycles_in_the_bound_hooks():
+    v = railmbs.Vehicle(gravity_m_s2=0.0, name="sdof-profiled")
+    b = v.add_body(
+        "m", mass_kg=M, inertia_kg_m2=[1, 1, 1], position_m=[0, 0, Z0],
+        locked=["x", "y", "rz", "rx", "ry"],
+    )  # fmt: skip
+    v.connect("spring_damper", v.track.marker("origin"), b.marker("origin"), k=[0, 0, K, 0, 0, 0])
+    model = v.compile(profile=True)
+    model.profile[:] = 0.0
+    x = model.x0.copy()
+    model.integrate(0.0, 0.01, x, method="rk4", dt_s=1e-3)
+    prof = dict(zip(model.profile_slots, model.profile))
+    assert prof["total"] > 0 and prof["force:spring_damper"] > 0
+    assert prof["total"] >= prof["force:spring_damper"]
+    # the adaptive drivers of a profiling build run too (their own counters are not read)
+    out = model.integrate(0.0, 0.01, model.x0.copy(), method="dopri5", rtol=1e-8, atol=1e-11)
+    assert out.x[model.state_names.index("m.z")] == pytest.approx(Z0 * math.cos(W * 0.01), abs=1e-9)

@@ -43,7 +43,7 @@ import numpy as np
 from numba import njit
 
 from railmbs.plugins.contact_kalker import geometry_record as rec
-from railmbs.plugins.profiles.spline import find_interval
+from railmbs.rail.spline import find_interval
 
 MAX_POINTS = rec.MAX_POINTS
 N_GEOM = rec.N_GEOM
@@ -67,7 +67,7 @@ _SHOULDER_SLOPE = 0.02  # |dG/dy_w| below which a grid extremum of dG is examine
 # section (a call costs ~45 % of the full search, docs/performance.md)
 @njit(cache=True, inline="always")
 def eval_hint(breaks, coefs, y, i):
-    """Like :func:`railmbs.plugins.profiles.spline.eval_spline`, with an interval hint.
+    """Like :func:`railmbs.rail.spline.eval_spline`, with an interval hint.
 
     Returns ``(z, dz, ddz, i)``; ``i`` is the interval used (pass it back as the next hint). A
     galloping search from the hint (steps 1, 2, 4, ... then bisection) finds neighbouring
@@ -827,7 +827,7 @@ def contact_minima_numpy(
         Per local minimum: wheel-profile position y_w [m], vertical gap G [m] (rail frame),
         penetration along the normal [m], rail-profile position [m].
     """
-    from railmbs.plugins.profiles.spline import eval_spline_numpy
+    from railmbs.rail.spline import eval_spline_numpy
 
     wb, wc = wheel_arrays
     rb, rc = rail_arrays

@@ -82,8 +82,8 @@ def test_couple_unbalance():
 
 
 def test_consistent_with_the_other_plugins():
-    from railmbs.plugins.studies_ice1 import wheelset
     from railmbs.plugins.profiles import pair
+    from railmbs.plugins.studies_ice1 import wheelset
     from railmbs.plugins.wear_frictional_power import krause_poll
 
     assert P.K_MILD_KG_PER_J == krause_poll.K_MILD_KG_PER_J

@@ -187,3 +187,33 @@ def test_smoothing_conserves_mass_and_flattens_a_pulse():
         res[width] = map0 - rec.maps[-1]
     assert res[5].sum() == pytest.approx(res[0].sum(), rel=1e-12)
     assert res[5].max() < res[0].max() and np.count_nonzero(res[5]) > np.count_nonzero(res[0])
+
+
+def _contact_with_surface(surface):
+    import railmbs
+
+    v = railmbs.Vehicle(speed_m_s=V0)
+    ws = v.add_body("ws", mass_kg=1800.0, inertia_kg_m2=[1100.0, 120.0, 1100.0])
+    m = ws.add_marker("wheel_left", [0, 0.75, 0])
+    c = v.connect(
+        "wheel_rail_contact", m, v.track.marker("origin"), side="left", wheel_surface=surface
+    )
+    return v, c
+
+
+def test_wear_on_another_wheel_surface_than_the_contact_cannot_be_built():
+    import railmbs
+
+    own = railmbs.WheelSurface("left", 360)
+    other = railmbs.WheelSurface("left", 180, band_width_m=0.04)
+    v, c = _contact_with_surface(own)
+    with pytest.raises(InputError) as exc:
+        v.add("wheel_wear", c, wheel_surface=other)
+    msg = str(exc.value)
+    assert "n_phi=360" in msg and "n_phi=180" in msg and "\n" not in msg
+    with pytest.raises(InputError, match="'n_phi': the layout comes from contact element"):
+        v.add("wheel_wear", c, n_phi=180)
+    # the contact's own surface: built, and the process belongs to the vehicle
+    proc = v.add("wheel_wear", c, wheel_surface=own, patch_semi_axis_m=None)
+    assert v.processes == [proc]
+    assert v.observers[-1].params["n_phi"] == own.n_phi
