@@ -320,27 +320,13 @@ def fastsim_contact_kernel(
     a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s, par
 ):
     """FASTSIM under the compiled tangential-model contract
-    (:class:`railmbs.rail.contracts.TangentialContactModel`): ``par = [nx, ny, elliptic]``
-    (:meth:`Fastsim.parameters`). Returns ``(fx_n, fy_n, mz_n_m, frictional_power_w,
-    slip_area_share)``."""
-    l1, l2, l3 = flexibilities_nb(a_m, b_m, shear_modulus_pa, poisson)
-    return fastsim_core(
-        a_m,
-        b_m,
-        xi,
-        eta,
-        phi,
-        normal_force_n,
-        mu,
-        l1,
-        l2,
-        l3,
-        speed_m_s,
-        int(par[0]),
-        int(par[1]),
-        par[2] != 0.0,
-        np.empty((0, 0, N_FIELD)),
-    )
+    (:class:`railmbs.rail.contracts.TangentialContactModel`): :func:`fastsim_kernel` with
+    ``par = [nx, ny, elliptic]`` (:meth:`Fastsim.parameters`). Returns ``(fx_n, fy_n, mz_n_m,
+    frictional_power_w, slip_area_share)``."""
+    return fastsim_kernel(
+        a_m, b_m, xi, eta, phi, normal_force_n, mu, shear_modulus_pa, poisson, speed_m_s,
+        int(par[0]), int(par[1]), par[2] != 0.0,
+    )  # fmt: skip
 
 
 class Fastsim(TangentialContactModel):
