@@ -60,6 +60,7 @@ from railmbs.core.cycles import cycles
 from railmbs.core.errors import InputError
 from railmbs.core.interfaces import ForceElementType
 from railmbs.core.layout import Layout
+from railmbs.core.schema import REQUIRED, Field, Schema
 from railmbs.rail import contact_patch as cp
 from railmbs.rail.contracts import Profile
 from railmbs.rail.wheel_surface import WheelSurface, radius_deviation_nb
@@ -400,42 +401,32 @@ def wheel_rail_contact_kernel(t, ei, ef, mk_pos, mk_rot, mk_vel, mk_omg, mk_load
 # Python side
 # ----------------------------------------------------------------------------------------------
 
-_DEFAULTS: dict[str, Any] = {
-    "side": None,
-    "wheel_profile": "S1002",
-    "rail_profile": "UIC60",
-    "inclination_rad": math.atan(1.0 / 40.0),
-    "gauge_m": 1.435,
-    "flange_back_m": 1.360,
-    "nominal_radius_m": 0.46,
-    "gauge_depth_m": 0.014,
-    "taping_line_offset_m": 0.0,
-    "speed_m_s": None,
-    "wheel_surface": None,
-    "tangential": "fastsim",
-    "tangential_parameters": None,
-    "mu": 0.3,
-    "young_pa": STEEL_E_PA,
-    "poisson": STEEL_POISSON,
-    "normal_damping_s_m": 0.0,
-    "min_speed_m_s": 0.1,
-}
-
-
-def _num(where: str, key: str, value: Any) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{where}: field '{key}' must be a number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise InputError(f"{where}: field '{key}' must be finite, got {value!r}")
-    return out
-
-
-def _int(where: str, key: str, value: Any, lo: int) -> int:
-    if isinstance(value, bool) or int(value) != value or value < lo:
-        raise InputError(f"{where}: field '{key}' must be an integer >= {lo}, got {value!r}")
-    return int(value)
+#: The element's parameters (one schema; the pair, the tangential model and the wheel surface
+#: are checked after it)
+SCHEMA = Schema(
+    [
+        Field("side", "choice", REQUIRED, choices=("right", "left"), doc="wheel/rail side"),
+        Field("wheel_profile", "any", "S1002", doc="registered name or profile object"),
+        Field("rail_profile", "any", "UIC60", doc="registered name or profile object"),
+        Field("inclination_rad", default=math.atan(1.0 / 40.0), unit="rad"),
+        Field("gauge_m", default=1.435, unit="m"),
+        Field("flange_back_m", default=1.360, unit="m"),
+        Field("nominal_radius_m", default=0.46, unit="m"),
+        Field("gauge_depth_m", default=0.014, unit="m"),
+        Field("taping_line_offset_m", default=0.0, unit="m"),
+        Field("speed_m_s", default=REQUIRED, unit="m/s", doc="the vehicle speed V0"),
+        Field("wheel_surface", "any", None, doc="railmbs.WheelSurface read at the contact"),
+        Field("tangential", "any", "fastsim", doc="registered tangential model"),
+        Field("tangential_parameters", "any", None, doc="the model's parameters"),
+        Field("mu", default=0.3, lo=0.0, lo_open=True),
+        Field("young_pa", default=STEEL_E_PA, lo=0.0, lo_open=True, unit="Pa"),
+        Field("poisson", default=STEEL_POISSON, lo=0.0, hi=0.5, hi_open=True),
+        Field("normal_damping_s_m", default=0.0, lo=0.0, unit="s/m"),
+        Field("min_speed_m_s", default=0.1, lo=0.0, lo_open=True, unit="m/s"),
+    ],
+    extra=LEGACY_TANGENTIAL_FIELDS,
+)
+_DEFAULTS: dict[str, Any] = {name: f.default for name, f in SCHEMA.fields.items()}
 
 
 def _profile(where: str, key: str, value: Any, kind: str) -> Profile:
@@ -455,25 +446,6 @@ def _profile(where: str, key: str, value: Any, kind: str) -> Profile:
 
 
 _PAIR_FIELDS = ("inclination_rad", "gauge_m", "flange_back_m", "nominal_radius_m", "gauge_depth_m")
-_FLOAT_FIELDS = _PAIR_FIELDS + tuple(
-    "taping_line_offset_m speed_m_s mu young_pa poisson normal_damping_s_m min_speed_m_s".split()
-)
-#: allowed ranges (lower, lower inclusive, upper, upper inclusive)
-_RANGES = {
-    "mu": (0.0, False, math.inf, False),
-    "young_pa": (0.0, False, math.inf, False),
-    "min_speed_m_s": (0.0, False, math.inf, False),
-    "poisson": (0.0, True, 0.5, False),
-    "normal_damping_s_m": (0.0, True, math.inf, False),
-}
-
-
-def _check_range(where: str, key: str, value: float) -> None:
-    lo, lo_in, hi, hi_in = _RANGES[key]
-    ok = (value >= lo if lo_in else value > lo) and (value <= hi if hi_in else value < hi)
-    if not ok:
-        span = f"{'[' if lo_in else '('}{lo:g}, {hi:g}{']' if hi_in else ')'}"
-        raise InputError(f"{where}: field '{key}' must be in {span}, got {value!r}")
 
 
 def _tangential_model(where: str, p: Mapping[str, Any]) -> tuple[str, Any]:
@@ -554,23 +526,13 @@ class WheelRailContactType(ForceElementType):
     def validate(
         self, params: Mapping[str, Any], where: str, context: Any = None
     ) -> dict[str, Any]:
-        unknown = set(params) - set(_DEFAULTS) - set(LEGACY_TANGENTIAL_FIELDS)
-        if unknown:
-            raise InputError(
-                f"{where}: unknown field '{sorted(unknown)[0]}'; valid: {sorted(_DEFAULTS)}"
-            )
-        p = {**_DEFAULTS, **dict(params)}
-        if p["side"] not in ("right", "left"):
-            raise InputError(f"{where}: field 'side' must be 'right' or 'left', got {p['side']!r}")
-        if p["speed_m_s"] is None and context is not None:
-            p["speed_m_s"] = context.speed_m_s  # the vehicle speed V0
-        if p["speed_m_s"] is None:
-            raise InputError(f"{where}: missing field 'speed_m_s' (the vehicle speed V0)")
-        out: dict[str, Any] = {"side": p["side"]}
-        for key in _FLOAT_FIELDS:
-            out[key] = _num(where, key, p[key])
-            if key in _RANGES:
-                _check_range(where, key, out[key])
+        speed = {} if context is None else {"speed_m_s": context.speed_m_s}  # V0
+        p = SCHEMA.validate(params, where, **speed)
+        out: dict[str, Any] = {k: p[k] for k in ("side", *_PAIR_FIELDS)}
+        for key in ("taping_line_offset_m", "speed_m_s", "mu", "young_pa", "poisson"):
+            out[key] = p[key]
+        out["normal_damping_s_m"] = p["normal_damping_s_m"]
+        out["min_speed_m_s"] = p["min_speed_m_s"]
         out["tangential"], out["tangential_model"] = _tangential_model(where, p)
         # the wheel surface (radius map Δr(φ, y)) read at the contact, if any
         ws = p["wheel_surface"]
