@@ -11,6 +11,8 @@ MBS interfaces (:mod:`railmbs.core.interfaces`)
 Rail contracts (:mod:`railmbs.rail`)
     ``Profile``, ``TangentialContactModel``, ``WearLaw``, ``contact_patch``,
     ``kalker_coefficients``, ``kalker_c_nb``, ``eval_spline`` (compiled profile evaluation)
+Analyses
+    ``linear_critical_speed(factory, v_min_m_s, v_max_m_s)`` (eigenvalues over speed)
 Plugins
     ``hookimpl``, ``hookspec``, ``registry()``, ``register_plugin``, ``unregister_plugin``
 Errors
@@ -46,6 +48,8 @@ _LAZY = {
     "kalker_coefficients": "railmbs.rail.kalker",
     "kalker_c_nb": "railmbs.rail.kalker",
     "eval_spline": "railmbs.rail.spline",
+    "linear_critical_speed": "railmbs.core.stability",
+    "CriticalSpeedResult": "railmbs.core.stability",
 }
 
 __all__ = [

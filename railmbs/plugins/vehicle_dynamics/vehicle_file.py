@@ -1,0 +1,140 @@
+"""Vehicle description files (TOML): bodies, markers and force elements, speed given apart.
+
+Format (SI units, names as in the Python API :class:`railmbs.Vehicle`)::
+
+    name = "sprung-wheelset"
+    gravity_m_s2 = 0.0
+
+    [analysis]                      # used by `railmbs critical-speed`
+    v_min_m_s = 10.0
+    v_max_m_s = 150.0
+    n_speeds = 30
+
+    [[bodies]]
+    name = "wheelset"
+    mass_kg = 1250.0
+    inertia_kg_m2 = [700.0, 100.0, 700.0]
+    position_m = [0.0, 0.0, 0.45]
+    locked = ["x", "z", "rx", "ry"]
+    markers = { left = [0.0, 0.75, 0.0] }        # optional, body coordinates [m]
+
+    [[elements]]
+    type = "linear_wheelset_contact"            # any registered force element
+    markers = ["wheelset/origin", "track/origin"]
+    conicity = 0.15                             # the element's parameters
+    ...
+
+Every key of a body other than ``name``, ``markers`` goes to :meth:`railmbs.Vehicle.add_body`;
+every key of an element other than ``type``, ``markers``, ``name`` to
+:meth:`railmbs.Vehicle.connect`. Bad input is one line naming the file, the key and the value.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from railmbs.core.errors import InputError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+_TOP = {"name", "gravity_m_s2", "analysis", "bodies", "elements"}
+
+
+def read_vehicle_file(path: str | Path) -> dict[str, Any]:
+    """The parsed tables of a vehicle file (checked for shape; the vehicle is built per speed
+    by :func:`vehicle_factory`)."""
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text())
+    except FileNotFoundError:
+        raise InputError(f"{p}: file not found") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{p}: not a TOML file: {exc}") from None
+    unknown = sorted(set(data) - _TOP)
+    if unknown:
+        raise InputError(f"{p}: unknown key '{unknown[0]}'; valid: {sorted(_TOP)}")
+    for key in ("bodies", "elements"):
+        items = data.get(key, [])
+        if not isinstance(items, list) or not all(isinstance(i, dict) for i in items):
+            raise InputError(f"{p}: key '{key}' must be an array of tables ([[{key}]])")
+    if not data.get("bodies"):
+        raise InputError(f"{p}: key 'bodies' is missing (at least one [[bodies]] table)")
+    data["_path"] = str(p)
+    return data
+
+
+def _marker(vehicle, where: str, ref: Any):
+    if not isinstance(ref, str) or ref.count("/") != 1:
+        raise InputError(f"{where} must name markers as 'body/marker', got {ref!r}")
+    body_name, marker = ref.split("/")
+    try:
+        body = vehicle.body(body_name)
+        return body.marker(marker)
+    except InputError:
+        raise InputError(f"{where}: unknown marker {ref!r}") from None
+
+
+def build_vehicle(data: Mapping[str, Any], speed_m_s: float):
+    """The :class:`railmbs.Vehicle` of a parsed vehicle file at ``speed_m_s`` [m/s]."""
+    from railmbs.core.vehicle import Vehicle
+
+    path = data.get("_path", "vehicle file")
+    v = Vehicle(
+        speed_m_s=float(speed_m_s),
+        gravity_m_s2=float(data.get("gravity_m_s2", 9.81)),
+        name=str(data.get("name", Path(path).stem)),
+    )
+    for i, b in enumerate(data["bodies"]):
+        where = f"{path}: bodies[{i}]"
+        spec = dict(b)
+        name = spec.pop("name", None)
+        if not isinstance(name, str) or not name:
+            raise InputError(f"{where}: key 'name' is missing")
+        markers = spec.pop("markers", {}) or {}
+        if not isinstance(markers, dict):
+            raise InputError(f"{where}: key 'markers' must be a table name -> position_m")
+        try:
+            body = v.add_body(name, **spec)
+        except TypeError as exc:
+            raise InputError(f"{where}: {exc}") from None
+        except InputError as exc:
+            raise InputError(f"{where}: {exc}") from None
+        for mname, pos in markers.items():
+            try:
+                body.add_marker(mname, pos)
+            except InputError as exc:
+                raise InputError(f"{where}.markers.{mname}: {exc}") from None
+    for i, e in enumerate(data.get("elements", [])):
+        where = f"{path}: elements[{i}]"
+        spec = dict(e)
+        kind = spec.pop("type", None)
+        if not isinstance(kind, str):
+            raise InputError(f"{where}: key 'type' is missing")
+        refs = spec.pop("markers", None)
+        if not isinstance(refs, list):
+            raise InputError(f"{where}: key 'markers' must be a list of 'body/marker' names")
+        mks = [_marker(v, f"{where}.markers", r) for r in refs]
+        name = spec.pop("name", None)
+        try:
+            v.connect(kind, *mks, name=name, **spec)
+        except InputError as exc:
+            raise InputError(f"{where}: {exc}") from None
+    return v
+
+
+def vehicle_factory(data: Mapping[str, Any]):
+    """``factory(speed_m_s) -> Vehicle`` of a parsed vehicle file."""
+
+    def factory(speed_m_s: float):
+        return build_vehicle(data, speed_m_s)
+
+    return factory
+
+
+__all__ = ["build_vehicle", "read_vehicle_file", "vehicle_factory"]
