@@ -313,16 +313,17 @@ def build_vehicle(
             axis="y",
         )
     if brake_torque_n_m != 0.0:
-        # a moment about the axle (track y) against the rolling direction: k = 0, d = 0, moment
-        # preload between the moving frame and the wheelset centre
+        # a constant moment about the axle (track y, track-frame components) against the
+        # rolling direction (+y spin), reacted by the car body (the moving frame). Not a
+        # spring-damper preload: its rotational deflection vex(skew(R_i^T R_j)) is sin(theta) of
+        # the spin angle, so its preload moment on a spinning body is scaled by cos(theta) -
+        # a once-per-revolution torque with zero mean.
         v.connect(
-            "spring_damper",
-            v.track.add_marker("brake_reaction", [0.0, 0.0, r0]),
+            "external_force",
             ws.marker("origin"),
             name="brake_torque",
-            k=[0, 0, 0, 0, 0, 0],
-            d=[0, 0, 0, 0, 0, 0],
-            preload=[0, 0, 0, 0, float(brake_torque_n_m), 0],
+            time_s=[0.0],
+            load=[[0, 0, 0, 0, -float(brake_torque_n_m), 0]],
         )
     # ---------------------------------------------------------------- unbalances and wear
     if unbalance:

@@ -127,21 +127,60 @@ def test_prescribed_spin_creepage_by_hand(free):
     assert d * (omega - omega_ref) == pytest.approx(np.sum(np.abs(fx)) * r_roll, rel=0.02)
 
 
-def test_braking_torque_force_and_creepage_by_hand(free):
-    t_brake = 1000.0  # N m
-    scen, model, x, recs = _steady(brake_torque_n_m=t_brake)
+def _braked_revolution(t_brake):
+    """Records of both wheels at every step of one wheel revolution after settling under a
+    braking torque ``t_brake`` [N m] (arrays ``fx``, ``xi`` per wheel)."""
+    scen = ice1(oor_amplitude_m=0.0, name="mechanism", brake_torque_n_m=t_brake)
+    model = scen.vehicle.compile()
+    x = static_equilibrium(model, **scen.equilibrium)
+    res = model.simulate(T_SETTLE, method="rk4", dt_s=1e-4, x0=x)
+    x = np.asarray(res.x[-1])
+    steps = int(round(2 * np.pi * P.WHEEL_RADIUS_M / scen.vehicle.speed_m_s / 1e-4))
+    rev = model.simulate(steps * 1e-4, method="rk4", dt_s=1e-4, x0=x, output_dt_s=1e-4)
+    els = {w: next(e for e in scen.vehicle.elements if e.name == f"contact_{w}") for w in WHEELS}
+    out = {w: {"fx": [], "xi": []} for w in WHEELS}
+    for t, xs in zip(rev.t_s[:-1], rev.x[:-1]):
+        model.rhs(float(t), np.asarray(xs))
+        for w, el in els.items():
+            rec = patch_records(model, el)
+            k = int(np.argmax(rec[:, cp.NORMAL_FORCE_N]))
+            out[w]["fx"].append(rec[k, cp.FX_N])
+            out[w]["xi"].append(rec[k, cp.XI])
+    return scen, model, x, {w: {k: np.array(v) for k, v in d.items()} for w, d in out.items()}
+
+
+@pytest.fixture(scope="module")
+def braked():
+    return _braked_revolution(1000.0)
+
+
+def test_braking_torque_force_and_creepage_by_hand(free, braked):
+    """The moment balance T = sum Fx r_roll and the saturated Kalker law over one revolution."""
+    t_brake = 1000.0
+    scen, model, x, rev = braked
     scen0, model0, x0, _ = free
     omega_free = x0[model0.index("wheelset.ry_dot")]
-    omega = x[model.index("wheelset.ry_dot")]
-    assert omega < omega_free  # it brakes
+    assert x[model.index("wheelset.ry_dot")] < omega_free  # it brakes
     r_roll = scen.vehicle.speed_m_s / omega_free
-    for rec in recs.values():
-        f_hand = t_brake / (2 * r_roll)
-        assert abs(rec[cp.FX_N]) == pytest.approx(f_hand, rel=0.02)
+    f_hand = t_brake / (2 * r_roll)
+    _, _, _, recs = _steady(brake_torque_n_m=t_brake)
+    for w in WHEELS:
+        assert abs(np.mean(rev[w]["fx"])) == pytest.approx(f_hand, rel=0.02)
+        rec = recs[w]
         mu_n = P.FRICTION_COEFFICIENT * rec[cp.NORMAL_FORCE_N]
-        assert abs(rec[cp.XI]) == pytest.approx(
+        assert abs(np.mean(rev[w]["xi"])) == pytest.approx(
             _xi_of_force(f_hand, _kalker_c11(rec), mu_n), rel=0.05
         )
+
+
+def test_braking_torque_gives_steady_rolling(braked):
+    """A constant braking torque gives a steady creep force: within 5 % over a revolution
+    (a moment as spring-damper preload on the spinning wheelset was scaled by cos of the spin
+    angle, a torque with zero mean and a +-100 % creep force at one per revolution)."""
+    _, _, _, rev = braked
+    for w in WHEELS:
+        fx = rev[w]["fx"]
+        assert np.ptp(fx) < 0.05 * abs(np.mean(fx))
 
 
 def test_yaw_misalignment_gives_lateral_creepage_of_the_yaw_angle():
