@@ -20,15 +20,7 @@ from railmbs.core.errors import InputError, NumericalInstabilityError
 from railmbs.core.integrators import drivers, evaluate, observe_once
 from railmbs.core.precompile import precompile
 from railmbs.core.registry import registry
-from railmbs.core.specialise import binding_key, specialise
-
-
-def _qualname(fn: Any, where: str) -> tuple[str, str]:
-    mod = getattr(fn, "__module__", None)
-    name = getattr(fn, "__name__", None)
-    if not mod or not name or "<" in name:
-        raise InputError(f"{where}: kernel must be a module-level @njit function, got {fn!r}")
-    return mod, name
+from railmbs.core.specialise import binding_key, kernel_location, specialise
 
 
 def _group(etype: Any, type_name: str, params: Any, what: str) -> tuple[str, Any]:
@@ -251,8 +243,8 @@ class CompiledModel:
             bt = types_b[tname]
             bsrc.append(
                 (
-                    *_qualname(bt.kin_kernel, f"body type '{tname}'"),
-                    *_qualname(bt.dyn_kernel, f"body type '{tname}'"),
+                    *kernel_location(bt.kin_kernel, f"body type '{tname}'"),
+                    *kernel_location(bt.dyn_kernel, f"body type '{tname}'"),
                 )
             )
             body_arrays += [
@@ -260,13 +252,13 @@ class CompiledModel:
                 _stack([r[1] for r in rows], float, 0.0),
             ]
         for tname, rows in groups_f.items():
-            fsrc.append(_qualname(kernels_f[tname], f"force element type '{tname}'"))
+            fsrc.append(kernel_location(kernels_f[tname], f"force element type '{tname}'"))
             force_arrays += [
                 _stack([r[0] for r in rows], np.int64, -1),
                 _stack([r[1] for r in rows], float, 0.0),
             ]
         for tname, rows in groups_o.items():
-            osrc.append(_qualname(kernels_o[tname], f"observer type '{tname}'"))
+            osrc.append(kernel_location(kernels_o[tname], f"observer type '{tname}'"))
             obs_arrays += [
                 _stack([r[0] for r in rows], np.int64, -1),
                 _stack([r[1] for r in rows], float, 0.0),

@@ -70,6 +70,17 @@ def _source_without_decorators(py_func: Callable) -> str:
     return "\n".join(lines[start:]) + "\n"
 
 
+def _non_default(kernel: Any, bindings: Mapping[str, Any]) -> dict[str, Any]:
+    """The bindings (unwrapped) that differ from what ``kernel``'s module holds."""
+    module = sys.modules.get(getattr(kernel, "__module__", ""), None)
+    out = {}
+    for g, f in bindings.items():
+        f = unwrap(f)
+        if module is None or getattr(module, g, None) is not f:
+            out[g] = f
+    return out
+
+
 def specialised_source(kernel: Any, bindings: Mapping[str, Any], where: str = "kernel") -> str:
     """Source of the module :func:`specialise` generates (for inspection and tests)."""
     kernel = unwrap(kernel)
@@ -126,11 +137,7 @@ def specialise(kernel: Any, bindings: Mapping[str, Any], where: str = "kernel") 
         holds already; otherwise the function of the generated module.
     """
     kernel = unwrap(kernel)
-    bindings = {g: unwrap(f) for g, f in bindings.items()}
-    module = sys.modules.get(getattr(kernel, "__module__", ""), None)
-    todo = {
-        g: f for g, f in bindings.items() if module is None or getattr(module, g, None) is not f
-    }
+    todo = _non_default(kernel, bindings)
     if not todo:
         return kernel
     from railmbs.core.codegen import load_generated
@@ -142,14 +149,10 @@ def specialise(kernel: Any, bindings: Mapping[str, Any], where: str = "kernel") 
 def binding_key(bindings: Mapping[str, Any], kernel: Any) -> str:
     """Short text naming the non-default callees of ``kernel`` (``""`` when there are none),
     e.g. ``"[_tangential=pkg.mod.kern]"`` (group names in profiles and errors)."""
-    kernel = unwrap(kernel)
-    bindings = {g: unwrap(f) for g, f in bindings.items()}
-    module = sys.modules.get(getattr(kernel, "__module__", ""), None)
-    parts = []
-    for g, f in sorted(bindings.items()):
-        if module is not None and getattr(module, g, None) is f:
-            continue
-        parts.append(f"{g}={getattr(f, '__module__', '?')}.{getattr(f, '__name__', '?')}")
+    parts = [
+        f"{g}={getattr(f, '__module__', '?')}.{getattr(f, '__name__', '?')}"
+        for g, f in sorted(_non_default(unwrap(kernel), bindings).items())
+    ]
     return f"[{', '.join(parts)}]" if parts else ""
 
 

@@ -273,11 +273,6 @@ def revolutions_window_s(
     return t
 
 
-def same_layout(a: WheelSurface, b: WheelSurface) -> bool:
-    """True when two surfaces describe the same map (layout and wheel)."""
-    return a is b or a.layout() == b.layout()
-
-
 def add_radius_map(
     vehicle,
     wheel: str,
@@ -390,7 +385,6 @@ __all__ = [
     "MAP_PREFIX",
     "WheelSurface",
     "revolutions_window_s",
-    "same_layout",
     "add_radius_map",
     "out_of_round_map",
     "radius_deviation",

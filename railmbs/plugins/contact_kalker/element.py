@@ -426,7 +426,6 @@ SCHEMA = Schema(
     ],
     extra=LEGACY_TANGENTIAL_FIELDS,
 )
-_DEFAULTS: dict[str, Any] = {name: f.default for name, f in SCHEMA.fields.items()}
 
 
 def _profile(where: str, key: str, value: Any, kind: str) -> Profile:

@@ -12,7 +12,6 @@ every n̄ revolutions with c_w (paper §3-§6). Parameters: :mod:`.parameters` (
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 
@@ -348,6 +347,3 @@ def window_s(speed_m_s: float, n_bar: float = P.N_BAR, dt_s: float = 1e-4) -> fl
     """Window of n̄ wheel revolutions [s], rounded up to whole steps (the one definition,
     :meth:`railmbs.WheelSurface.window_s`)."""
     return railmbs.WheelSurface("wheel", radius_m=P.WHEEL_RADIUS_M).window_s(speed_m_s, n_bar, dt_s)
-
-
-_ = Any
